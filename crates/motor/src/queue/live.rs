@@ -14,10 +14,9 @@ use std::sync::Arc;
 
 use gestus_body::{DofId, Pose, Side};
 
-use super::{
-    inside_warning, side_index, unreachable_warning, AnimationQueue, ArmCommand, ArmProgram,
-    InsideBody, Performer, QueueRef, Unreachable,
-};
+use super::performer::QueueRef;
+use super::warnings::{inside_warning, unreachable_warning, InsideBody, Unreachable};
+use super::{side_index, AnimationQueue, ArmCommand, ArmProgram, Performer};
 use crate::error::{MotorError, MotorWarning};
 use crate::track::{DofMove, Track};
 
