@@ -50,7 +50,7 @@ pub const PRODUCTION_ANGLE_TOLERANCE: f64 = 1e-5;
 pub const PRODUCTION_COMFORT_DT: f64 = 1.0 / 60.0;
 
 /// The postures gestus's global solve restarts from (`SEEDS` in
-/// gestus-motor's `ik.rs`, degrees, 7-DOF chain order), copied so that
+/// gestus-motor's `ik/global.rs`, degrees, 7-DOF chain order), copied so that
 /// `k` restarts from exactly the same ones.
 pub const RESTART_POSTURES_DEG: [[f64; 7]; 8] = [
     [90.0, 10.0, 0.0, 90.0, 0.0, 0.0, 0.0],
