@@ -116,12 +116,31 @@ pub(super) fn plan_arm(
             keys.push(key);
         }
     };
+    // A hand orientation is reached with the hand's location: where the
+    // wrist is still on its way to the location held over the constraint's
+    // window (a move there that ends inside the window), the hand turns on
+    // the way and arrives turned. Turned at the window's start instead, the
+    // hand took the orientation meant for the ear while still at the hip.
+    let arrival = |a: f64, b: f64| -> f64 {
+        if location_at(a).is_some() {
+            return a;
+        }
+        locations
+            .iter()
+            .find_map(|l| match l {
+                Location::Static { start, .. } if *start > a && *start <= b + 1e-9 => Some(*start),
+                _ => None,
+            })
+            .unwrap_or(a)
+    };
     for c in &constraints {
         let (a, b) = (c.window.start, c.window.end);
         match &c.kind {
-            ConstraintKind::PalmNormal(n) => add_key(PlannedKey::new(a, Some(*n), None), &mut keys),
+            ConstraintKind::PalmNormal(n) => {
+                add_key(PlannedKey::new(arrival(a, b), Some(*n), None), &mut keys)
+            }
             ConstraintKind::ExtendedFinger(f) => {
-                add_key(PlannedKey::new(a, None, Some(*f)), &mut keys)
+                add_key(PlannedKey::new(arrival(a, b), None, Some(*f)), &mut keys)
             }
             ConstraintKind::PointAt(target) => {
                 let at = location_at(a).unwrap_or_else(|| {
