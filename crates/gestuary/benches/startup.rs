@@ -39,6 +39,13 @@ fn main() {
         let parsed = read_str(DEFAULT_LEXICON_NAME, black_box(DEFAULT_LEXICON_XML)).expect("reads");
         black_box(Lexicon::from_document(&parsed.value));
     });
+    // The same text on one line (as a generator may write it): positions
+    // on a long line cost what they cost on short ones.
+    let one_line = DEFAULT_LEXICON_XML.replace('\n', " ");
+    let read_one_line = median_ms(runs, || {
+        let parsed = read_str(DEFAULT_LEXICON_NAME, black_box(&one_line)).expect("reads");
+        black_box(Lexicon::from_document(&parsed.value));
+    });
     let templates = read_str(DEFAULT_LEXICON_NAME, DEFAULT_LEXICON_XML)
         .map(|p| Lexicon::from_document(&p.value).entries.len())
         .unwrap_or(0);
@@ -50,4 +57,5 @@ fn main() {
     println!("|---|---:|---:|");
     println!("| XML parse alone (roxmltree) | {parse_only:.3} ms | - |");
     println!("| read into the lexicon (parse, templates, positions) | {read:.3} ms | < 2 ms |");
+    println!("| the same text on one line | {read_one_line:.3} ms | as above |");
 }

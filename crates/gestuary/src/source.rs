@@ -114,39 +114,27 @@ pub fn parse_xml<'a>(file: &str, text: &'a str) -> Result<Document<'a>, Gestuary
     })
 }
 
-/// The line starts of the document being read, so that a position costs a
+/// The lines of the document being read, so that a position costs a
 /// binary search instead of roxmltree's `text_pos_at`, which counts from the
-/// start of the text at every call (quadratic over a lexicon's nodes).
+/// start of the text at every call (quadratic over a lexicon's nodes, and
+/// over the nodes of a lexicon written on one line).
 struct LineIndex {
     /// Address and length of the text the index was made from.
     text: (usize, usize),
-    line_starts: Vec<usize>,
+    lines: gestus_xml::LineIndex,
 }
 
 impl LineIndex {
     fn new(text: &str) -> LineIndex {
-        let mut line_starts = vec![0];
-        line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
         LineIndex {
             text: key(text),
-            line_starts,
+            lines: gestus_xml::LineIndex::new(text),
         }
     }
 
-    fn pos(&self, text: &str, offset: usize) -> Pos {
-        let offset = offset.min(text.len());
-        let line = match self.line_starts.binary_search(&offset) {
-            Ok(i) => i,
-            Err(i) => i - 1,
-        };
-        let start = self.line_starts[line];
-        let column = text
-            .get(start..offset)
-            .map_or(offset - start, |s| s.chars().count());
-        Pos {
-            line: line as u32 + 1,
-            column: column as u32 + 1,
-        }
+    fn pos(&self, offset: usize) -> Pos {
+        let (line, column) = self.lines.pos(offset);
+        Pos { line, column }
     }
 }
 
@@ -184,7 +172,7 @@ fn pos_at(node: Node, offset: usize) -> Pos {
         i.borrow()
             .as_ref()
             .filter(|index| index.text == key(text))
-            .map(|index| index.pos(text, offset))
+            .map(|index| index.pos(offset))
     });
     indexed.unwrap_or_else(|| {
         let p = node.document().text_pos_at(offset);

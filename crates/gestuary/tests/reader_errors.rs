@@ -108,3 +108,52 @@ fn timings_outside_the_time_gestus_handles_name_the_attribute_in_readable_number
     );
     assert!(read_str("ok.xml", &gesture("1", "999999")).is_ok());
 }
+
+/// A lexicon generated on one line (no newline in 200 kB): every position is
+/// on line 1, and columns count characters, wide ones too.
+#[test]
+fn positions_on_one_long_line_count_characters() {
+    let gesture = |i: usize| {
+        format!(
+            "<!-- Geste n° {i} --><gesture id=\"g{i}\"><constraints><static slot=\"HandShape\" value=\"BSfist\"/></constraints></gesture>"
+        )
+    };
+    let mut text = String::from("<gestures>");
+    let mut i = 0;
+    while text.len() < 200_000 {
+        text.push_str(&gesture(i));
+        i += 1;
+    }
+    // The last one names a slot that does not exist.
+    let bad = text.len() + "<gesture id=\"last\"><constraints><static slot=\"".len();
+    text.push_str("<gesture id=\"last\"><constraints><static slot=\"HandShap\" value=\"BSfist\"/></constraints></gesture></gestures>");
+    assert!(!text.contains('\n'));
+    let e = read_str("one-line.xml", &text).unwrap_err();
+    let column = text[..bad].chars().count() as u32 + 1;
+    assert!(
+        column < bad as u32,
+        "the text has wide characters before it"
+    );
+    assert_eq!((e.line, e.column), (1, column), "{e}");
+    // Without the bad gesture the lexicon reads, and each constraint is
+    // placed where its element starts.
+    let good = format!(
+        "{}</gestures>",
+        &text[..text.rfind("<gesture id=\"last\"").unwrap()]
+    );
+    let lexicon = match read_str("one-line.xml", &good).unwrap().value {
+        gestus_gestuary::MurmlDocument::Lexicon(g) => g,
+        other => panic!("not a lexicon: {other:?}"),
+    };
+    assert_eq!(lexicon.len(), i);
+    let element = good.rfind("<static").unwrap();
+    let value = good.rfind("BSfist").unwrap();
+    let column = |offset: usize| good[..offset].chars().count() as u32 + 1;
+    match &lexicon[i - 1].constraints[..] {
+        [gestus_gestuary::Node::Static(c)] => {
+            assert_eq!((c.pos.line, c.pos.column), (1, column(element)));
+            assert_eq!((c.value_pos.line, c.value_pos.column), (1, column(value)));
+        }
+        other => panic!("one static constraint expected: {other:?}"),
+    }
+}

@@ -1,4 +1,5 @@
-//! gestus-xml: what an XML text may cost before it is parsed.
+//! gestus-xml: what an XML text may cost before it is parsed, and the line
+//! and column of a place in it.
 //!
 //! The readers (BML in the planner, MURML in the gestuary) parse with
 //! roxmltree, which expands internal entities without a size limit (a 69 KB
@@ -15,9 +16,14 @@
 //! instructions, the DOCTYPE's internal subset with its `<!ENTITY>`
 //! declarations, tags and their quoted attribute values, and references.
 //! Whether the text is well-formed is left to the parser.
+//!
+//! Both readers place what they report through one [`LineIndex`] of the
+//! text, in time logarithmic in its length.
 
+mod lines;
 mod scan;
 
+pub use lines::LineIndex;
 pub use scan::check;
 
 /// Line and column (1-based, in characters) just after the text's last

@@ -6,6 +6,7 @@ use std::collections::HashMap;
 use gestus_speech::{SpeechPiece, SpeechRequest, SpeechTiming};
 
 use super::describe::point_name;
+use super::earlier::Earlier;
 use super::hands::Hands;
 use super::timing::{BehaviourModel, Point};
 use super::{ScheduledBehaviour, ScheduledBlock, SchedulerContext};
@@ -48,7 +49,7 @@ pub(super) struct Plan<'a> {
     file: &'a str,
     pub block: &'a Block,
     start: f64,
-    prior: &'a [&'a ScheduledBlock],
+    prior: &'a Earlier,
     ctx: &'a SchedulerContext<'a>,
     pub nodes: Vec<Nodes>,
     /// For each node: its behaviour and point (node 0, the block start, has none).
@@ -94,7 +95,7 @@ pub(super) fn schedule_block(
     file: &str,
     block: &Block,
     start: f64,
-    prior: &[&ScheduledBlock],
+    prior: &Earlier,
     ctx: &SchedulerContext,
     warnings: &mut Vec<Warning>,
 ) -> ScheduledBlock {
@@ -111,7 +112,7 @@ impl<'a> Plan<'a> {
         file: &'a str,
         block: &'a Block,
         start: f64,
-        prior: &'a [&'a ScheduledBlock],
+        prior: &'a Earlier,
         ctx: &'a SchedulerContext<'a>,
     ) -> Self {
         let count = block.behaviours.len();

@@ -125,20 +125,15 @@ enum Availability {
 /// that is free or whose last gesture is past its stroke — preferring the
 /// requested side (a pointing target's), then the arm that continues a
 /// gesture unit, then the dominant one; if both are mid-stroke, the arm that
-/// becomes free first (the new gesture takes it over).
+/// becomes free first (the new gesture takes it over). `earlier(arm, t)` is
+/// the latest (stroke end, end) on `arm` of earlier blocks' gestures that
+/// start before `t`.
 pub fn choose_arms(
     requests: &[ArmRequest],
     dominant: Arm,
-    earlier: &[ArmUse],
+    earlier: impl Fn(Arm, f64) -> (f64, f64),
 ) -> Vec<(usize, Hands)> {
-    let starts = earlier
-        .iter()
-        .map(|u| u.start)
-        .chain(requests.iter().map(|r| r.start));
-    let mut taken = Taken::new(starts);
-    for u in earlier {
-        taken.insert(u.hands, u.start, u.stroke_end, u.end);
-    }
+    let mut taken = Taken::new(requests.iter().map(|r| r.start));
     let mut out = Vec::with_capacity(requests.len());
     for r in requests {
         if let HandOptions::Fixed(h) = r.options {
@@ -158,8 +153,13 @@ pub fn choose_arms(
         // Of everything on the arm that starts before this gesture ends: the
         // latest stroke end and the latest end. It overlaps the gesture if it
         // ends after the gesture starts, and is mid-stroke if its stroke does.
-        let availability = |arm: Arm| {
+        let latest = |arm: Arm| {
             let (stroke_end, end) = taken.latest_before(arm, r.end);
+            let (before_stroke_end, before_end) = earlier(arm, r.end);
+            (stroke_end.max(before_stroke_end), end.max(before_end))
+        };
+        let availability = |arm: Arm| {
+            let (stroke_end, end) = latest(arm);
             if stroke_end > r.start + 1e-9 {
                 Availability::Busy
             } else if end > r.start {
@@ -168,7 +168,7 @@ pub fn choose_arms(
                 Availability::Free
             }
         };
-        let busy_until = |arm: Arm| taken.latest_before(arm, r.end).1;
+        let busy_until = |arm: Arm| latest(arm).1;
         let usable: Vec<Arm> = [dominant, dominant.other()]
             .into_iter()
             .filter(|a| availability(*a) != Availability::Busy)
@@ -294,6 +294,18 @@ mod tests {
 
     const FREE: HandOptions = HandOptions::Either { prefer: None };
 
+    /// Earlier blocks' gestures as `choose_arms` asks for them.
+    fn before(uses: &[ArmUse]) -> impl Fn(Arm, f64) -> (f64, f64) + '_ {
+        move |arm, t| {
+            uses.iter()
+                .filter(|u| u.hands.uses(arm) && u.start < t)
+                .map(|u| (u.stroke_end.min(u.end), u.end))
+                .fold((f64::NEG_INFINITY, f64::NEG_INFINITY), |a, b| {
+                    (a.0.max(b.0), a.1.max(b.1))
+                })
+        }
+    }
+
     #[test]
     fn free_hand_then_handedness_then_target_side() {
         let chosen = choose_arms(
@@ -311,7 +323,7 @@ mod tests {
                 ),
             ],
             Arm::Right,
-            &[],
+            before(&[]),
         );
         // 0 holds the right arm from 1 to 3, so 1 (0 to 2) takes the left even
         // though it starts first. 2: both free again, the dominant one.
@@ -332,7 +344,7 @@ mod tests {
                 req(1, FREE, 1.0, 2.0),
             ],
             Arm::Right,
-            &[],
+            before(&[]),
         );
         assert_eq!(chosen[1], (1, Hands::One(Arm::Left)));
         // Both busy: the arm that frees up first.
@@ -356,7 +368,7 @@ mod tests {
                 retraction: 0.5,
             },
         ];
-        let chosen = choose_arms(&[req(0, FREE, 0.5, 4.0)], Arm::Right, &earlier);
+        let chosen = choose_arms(&[req(0, FREE, 0.5, 4.0)], Arm::Right, before(&earlier));
         assert_eq!(chosen[0].1, Hands::One(Arm::Left));
     }
 
@@ -373,10 +385,10 @@ mod tests {
             end: 2.0,
             retraction: 1.0,
         }];
-        let chosen = choose_arms(&[req(0, FREE, 1.5, 3.0)], Arm::Right, &earlier);
+        let chosen = choose_arms(&[req(0, FREE, 1.5, 3.0)], Arm::Right, before(&earlier));
         assert_eq!(chosen[0].1, Hands::One(Arm::Left));
         // Mid-stroke: the other arm.
-        let chosen = choose_arms(&[req(0, FREE, 0.5, 3.0)], Arm::Right, &earlier);
+        let chosen = choose_arms(&[req(0, FREE, 0.5, 3.0)], Arm::Right, before(&earlier));
         assert_eq!(chosen[0].1, Hands::One(Arm::Right));
         // A requested side wins over continuing.
         let chosen = choose_arms(
@@ -389,7 +401,7 @@ mod tests {
                 3.0,
             )],
             Arm::Right,
-            &earlier,
+            before(&earlier),
         );
         assert_eq!(chosen[0].1, Hands::One(Arm::Right));
     }

@@ -20,6 +20,7 @@
 mod block;
 mod describe;
 pub mod difference;
+mod earlier;
 pub mod gesture_timing;
 pub mod hands;
 mod spoken;
@@ -150,28 +151,25 @@ impl Realization {
 /// everything before them has ended, REPLACE blocks at 0 after removing
 /// everything before them.
 pub fn schedule(doc: &Document, ctx: &SchedulerContext) -> Realization {
-    let mut blocks: Vec<ScheduledBlock> = Vec::new();
+    let mut earlier = earlier::Earlier::default();
     let mut warnings = Vec::new();
     for block in &doc.blocks {
         let start = match block.composition {
             Composition::Merge => 0.0,
-            Composition::Append => blocks
-                .iter()
-                .filter(|b| !b.replaced)
-                .map(|b| b.end)
-                .fold(0.0, f64::max),
+            Composition::Append => earlier.end(),
             Composition::Replace => {
-                for earlier in &mut blocks {
-                    earlier.replaced = true;
-                }
+                earlier.replace_all();
                 0.0
             }
         };
-        let live: Vec<&ScheduledBlock> = blocks.iter().filter(|b| !b.replaced).collect();
-        let scheduled = block::schedule_block(&doc.file, block, start, &live, ctx, &mut warnings);
-        blocks.push(scheduled);
+        let scheduled =
+            block::schedule_block(&doc.file, block, start, &earlier, ctx, &mut warnings);
+        earlier.push(scheduled);
     }
-    Realization { blocks, warnings }
+    Realization {
+        blocks: earlier.into_blocks(),
+        warnings,
+    }
 }
 
 #[cfg(test)]

@@ -264,6 +264,34 @@ fn blocks_append_and_refer_to_earlier_blocks() {
 }
 
 #[test]
+fn later_blocks_see_earlier_arms_speech_syncs_and_replacement() {
+    let xml = r#"<bmls>
+      <bml id="a"><speech id="s"><text>Look <sync id="tm"/>over there.</text></speech>
+        <gesture id="g" lexeme="BEAT" mode="RIGHT_HAND" stroke="s:tm"/></bml>
+      <bml id="b"><gesture id="h" lexeme="BEAT" stroke="a:s:tm"/></bml>
+      <bml id="c" composition="APPEND"><head id="k" lexeme="NOD" start="a:s:tm+1"/></bml>
+      <bml id="d" composition="REPLACE"/>
+      <bml id="e"><head id="m" lexeme="NOD" start="a:s:tm"/></bml>
+    </bmls>"#;
+    let (r, w) = run(xml);
+    let tm = r.blocks[0].behaviour("s").unwrap().text_syncs[0].1;
+    // b's gesture strokes with a's on the same word: the right arm is
+    // busy, so it takes the left.
+    let h = r.blocks[1].behaviour("h").unwrap();
+    assert!(close(h.time(Stroke), tm));
+    assert_eq!(h.hands, Some(Hands::One(Arm::Left)));
+    assert!(close(r.blocks[2].behaviours[0].time(Start), tm + 1.0));
+    assert!(r.blocks[..3].iter().all(|b| b.replaced) && !r.blocks[3].replaced);
+    // After the REPLACE, block a is gone.
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].message.contains("no block \"a\" came before this one"),
+        "{}",
+        w[0].message
+    );
+}
+
+#[test]
 fn speech_voice_attributes_change_its_timing() {
     let text = "<text>A few words to be spoken at some rate.</text>";
     let normal = run(&bml(&format!(r#"<speech id="s">{text}</speech>"#))).0;

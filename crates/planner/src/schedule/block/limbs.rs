@@ -20,23 +20,10 @@ impl Plan<'_> {
                 end: self.time(d, self.nodes[i].std[6]),
             })
             .collect();
-        let earlier: Vec<ArmUse> = self
-            .prior
-            .iter()
-            .flat_map(|b| b.behaviours.iter())
-            .filter_map(|b| {
-                b.hands.map(|hands| ArmUse {
-                    key: usize::MAX,
-                    hands,
-                    start: b.sync[0],
-                    stroke_end: b.sync[4],
-                    relax: b.sync[5],
-                    end: b.sync[6],
-                    retraction: 0.0,
-                })
-            })
-            .collect();
-        for (i, hands) in choose_arms(&requests, self.ctx.dominant, &earlier) {
+        let chosen = choose_arms(&requests, self.ctx.dominant, |arm, t| {
+            self.prior.arm_latest_before(arm, t)
+        });
+        for (i, hands) in chosen {
             self.hands[i] = Some(hands);
         }
         let uses: Vec<ArmUse> = arms

@@ -3,7 +3,6 @@
 use super::Plan;
 use crate::bml::{RefTarget, SyncName, SyncRef};
 use crate::diagnostics::WarningType;
-use crate::schedule::ScheduledBehaviour;
 
 pub(super) enum RefProblem {
     UnknownBlock(String),
@@ -53,17 +52,18 @@ impl Plan<'_> {
             } => (block, behaviour, sync, *iteration, unsplit),
         };
         if let Some(other) = block.as_deref().filter(|b| *b != self.block.id) {
-            let Some(earlier) = self.prior.iter().find(|p| p.id == other) else {
-                return Err(RefProblem::UnknownBlock(other.to_string()));
-            };
-            let Some(b) = earlier.behaviour(behaviour) else {
+            let Some(earlier) = self.prior.behaviour(other, behaviour) else {
+                if !self.prior.has_block(other) {
+                    return Err(RefProblem::UnknownBlock(other.to_string()));
+                }
                 return Err(RefProblem::UnknownBehaviour(format!("{other}:{behaviour}")));
             };
-            let time = prior_time(b, sync, iteration)
+            let time = earlier
+                .time(sync, iteration)
                 .or_else(|| {
                     unsplit
                         .as_deref()
-                        .and_then(|u| prior_time(b, u, None))
+                        .and_then(|u| earlier.time(u, None))
                         .map(|t| t - r.offset)
                 })
                 .ok_or_else(|| {
@@ -169,21 +169,4 @@ impl Plan<'_> {
             }
         }
     }
-}
-
-/// The time of a sync point of a behaviour of an earlier block.
-fn prior_time(b: &ScheduledBehaviour, sync: &str, iteration: Option<u32>) -> Option<f64> {
-    if let Some(k) = iteration {
-        return match k {
-            1 => Some(b.time(SyncName::Stroke)),
-            k => b.stroke_repeats.get(k as usize - 2).copied(),
-        };
-    }
-    if let Some(s) = SyncName::parse(sync) {
-        return Some(b.time(s));
-    }
-    b.text_syncs
-        .iter()
-        .find(|(id, _)| id == sync)
-        .map(|(_, t)| *t)
 }
