@@ -9,8 +9,10 @@
 //! lay the tree out over the stroke window — parallel children share their
 //! parent's window, sequence children split it in proportion to their
 //! natural durations, movement segments split their constraint's window in
-//! proportion to their Fitts-law durations.
+//! proportion to their Fitts-law durations. Two hands written as touching
+//! are then placed a hand's thickness apart (`contact`).
 
+mod contact;
 mod durations;
 mod layout;
 mod leaves;
@@ -158,6 +160,7 @@ pub fn instantiate(t: &GestureTemplate, req: &Request) -> Result<Instance, Gestu
     em.resolve_palms();
     warnings.append(&mut em.warnings);
     let mut constraints = std::mem::take(&mut em.constraints);
+    contact::separate_touching_hands(&mut constraints, req.body.stature());
     constraints.sort_by(|a, b| a.window.start.total_cmp(&b.window.start));
 
     // Limbs.
