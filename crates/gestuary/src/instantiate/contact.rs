@@ -40,7 +40,7 @@ const SAME_TIME: f64 = 1e-6;
 
 /// Which point of a constraint a location goal is.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum End {
+enum Which {
     /// A held location (the whole window).
     Held,
     Start,
@@ -51,7 +51,7 @@ enum End {
 #[derive(Debug, Clone, Copy)]
 struct Goal {
     constraint: usize,
-    end: End,
+    which: Which,
     point: V3,
     /// The instant (start = end) or window during which it holds.
     when: TimeWindow,
@@ -65,7 +65,7 @@ fn goals(cs: &[TimedConstraint], side: Side) -> Vec<Goal> {
         match &c.kind {
             ConstraintKind::HandLocation(p) => out.push(Goal {
                 constraint: i,
-                end: End::Held,
+                which: Which::Held,
                 point: *p,
                 when: w,
             }),
@@ -73,7 +73,7 @@ fn goals(cs: &[TimedConstraint], side: Side) -> Vec<Goal> {
                 if let Some(p) = m.start_point() {
                     out.push(Goal {
                         constraint: i,
-                        end: End::Start,
+                        which: Which::Start,
                         point: p,
                         when: at(w.start),
                     });
@@ -81,7 +81,7 @@ fn goals(cs: &[TimedConstraint], side: Side) -> Vec<Goal> {
                 if let Some(p) = m.end_point() {
                     out.push(Goal {
                         constraint: i,
-                        end: End::End,
+                        which: Which::End,
                         point: p,
                         when: at(w.end),
                     });
@@ -149,14 +149,14 @@ pub(super) fn separate_touching_hands(cs: &mut [TimedConstraint], stature: f64) 
     // The largest move asked of each goal (a held location can touch several
     // goals of the other hand; they ask the same move where the contact is
     // the same).
-    let mut moves: Vec<(usize, End, V3)> = Vec::new();
+    let mut moves: Vec<(usize, Which, V3)> = Vec::new();
     let mut ask = |g: &Goal, v: V3| match moves
         .iter_mut()
-        .find(|(c, e, _)| *c == g.constraint && *e == g.end)
+        .find(|(c, e, _)| *c == g.constraint && *e == g.which)
     {
         Some(m) if m.2.norm() >= v.norm() => {}
         Some(m) => m.2 = v,
-        None => moves.push((g.constraint, g.end, v)),
+        None => moves.push((g.constraint, g.which, v)),
     };
     for r in &right {
         for l in &left {
@@ -186,7 +186,7 @@ pub(super) fn separate_touching_hands(cs: &mut [TimedConstraint], stature: f64) 
 
 /// Move the start or the end of a movement; the points between follow in
 /// proportion to their place in the sequence, so the path keeps its shape.
-fn move_end(m: &mut Movement, end: End, v: V3) {
+fn move_end(m: &mut Movement, which: Which, v: V3) {
     let (start, via, last) = match m {
         Movement::Linear { start, end, .. } => (start, None, end),
         Movement::Curve {
@@ -197,19 +197,19 @@ fn move_end(m: &mut Movement, end: End, v: V3) {
         } => (start, Some(via), end),
         Movement::Chop { .. } => return,
     };
-    match end {
-        End::Start => {
+    match which {
+        Which::Start => {
             if let Some(s) = start {
                 *s += v;
             }
         }
-        End::End | End::Held => *last += v,
+        Which::End | Which::Held => *last += v,
     }
     if let Some(via) = via {
         let n = via.len() as f64 + 1.0;
         for (k, p) in via.iter_mut().enumerate() {
             let f = (k as f64 + 1.0) / n;
-            *p += v * if end == End::Start { 1.0 - f } else { f };
+            *p += v * if which == Which::Start { 1.0 - f } else { f };
         }
     }
 }
