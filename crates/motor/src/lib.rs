@@ -34,6 +34,8 @@ pub mod wrist;
 pub use arm::{Arm7, Arm9, ArmBase, ArmModel, ArmQ, ArmState};
 pub use durations::{path_shortfalls, shortest_strokes, PathShortfall};
 pub use error::{MotorError, MotorWarning, WarningKind};
-pub use ik::{ArmGoal, ArmIk, Comfort, ForceLaw, IkReport, IkSettings, OrientationGoal};
+pub use ik::{
+    ArmGoal, ArmIk, Comfort, ForceLaw, IkReport, IkSettings, OrientationGoal, OrientationYield,
+};
 pub use planner::{plan_programs, render, MotorPlanSettings};
 pub use queue::{AnimationQueue, ArmCommand, ArmProgram, Performer, QueueSettings};

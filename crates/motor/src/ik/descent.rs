@@ -24,6 +24,10 @@ pub(super) const AT_LIMIT: f64 = 1e-12;
 /// next steps bring it back).
 pub(super) const POSITION_SLACK: f64 = 10.0;
 
+/// With the orientation yielding near the limits, a step moving no DOF more
+/// than this (radians) ends the descent: Φ is stationary.
+const STATIONARY: f64 = 1e-9;
+
 /// Iterations between the impatient descent's progress checks.
 const PATIENCE: usize = 8;
 
@@ -100,6 +104,7 @@ impl<const N: usize> ArmIk<N> {
         };
         let e = clamp(err.e);
         let mut free: [bool; N] = std::array::from_fn(|k| !self.driven(k));
+        let yielding = self.yield_terms(q);
         let mut dq = ArmQ::<N>::zeros();
         for _pass in 0..4 {
             let mut jf = *j;
@@ -109,7 +114,9 @@ impl<const N: usize> ArmIk<N> {
                 }
             }
             dq = match self.settings.force {
-                ForceLaw::Compliant { damping } => prioritised_step(&jf, damping * damping, &e)?,
+                ForceLaw::Compliant { damping } => {
+                    prioritised_step(&jf, damping * damping, &e, yielding.as_ref())?
+                }
                 ForceLaw::Spring => {
                     let g = jf.transpose() * e;
                     let jg = jf * g;
@@ -181,11 +188,13 @@ impl<const N: usize> ArmIk<N> {
             ForceLaw::Compliant { damping } => (true, damping * damping),
             ForceLaw::Spring => (false, 0.0),
         };
-        let mut err = self.error_at(&state, goal, l);
+        let mut err = self.judged(&state, q, goal, l);
         let mut iterations = 0;
         let mut stalls = 0;
         let mut checkpoint = err.weighted_norm();
-        while (!self.converged(&err) || iterations < min_steps)
+        // Near a limit (the barrier > 0) the orientation yields: the descent
+        // goes on to where Φ is stationary, even from an exact orientation.
+        while (!self.converged(&err) || err.barrier > 0.0 || iterations < min_steps)
             && iterations < self.settings.max_iterations
         {
             iterations += 1;
@@ -202,6 +211,13 @@ impl<const N: usize> ArmIk<N> {
             };
             let largest = dq.amax();
             if !largest.is_finite() || largest == 0.0 {
+                break;
+            }
+            if err.barrier > 0.0
+                && err.position <= self.settings.position_tolerance
+                && largest <= STATIONARY
+                && iterations > min_steps
+            {
                 break;
             }
             if largest > self.settings.max_step {
@@ -229,6 +245,7 @@ impl<const N: usize> ArmIk<N> {
                     e: err.e,
                     position: err.position,
                     angle: err.angle,
+                    barrier: 0.0,
                 };
                 ep.e.fixed_rows_mut::<3>(3).fill(0.0);
                 self.step(&jp, &ep, q).map(|mut d| {
@@ -250,7 +267,7 @@ impl<const N: usize> ArmIk<N> {
                     let mut trial = *q + direction * scale;
                     self.constrain(&mut trial);
                     let mut trial_state = self.model.forward(base, &trial);
-                    let mut trial_err = self.error_at(&trial_state, goal, l);
+                    let mut trial_err = self.judged(&trial_state, &trial, goal, l);
                     let mut gain = self.progress(&err, &trial_err);
                     if gain.is_none() && prioritised && oriented {
                         // Turning the hand moves the wrist to second order:
@@ -269,7 +286,7 @@ impl<const N: usize> ArmIk<N> {
                             let mut fixed = trial + fix;
                             self.constrain(&mut fixed);
                             let fixed_state = self.model.forward(base, &fixed);
-                            let fixed_err = self.error_at(&fixed_state, goal, l);
+                            let fixed_err = self.judged(&fixed_state, &fixed, goal, l);
                             if let Some(g) = self.progress(&err, &fixed_err) {
                                 (trial, trial_state, trial_err, gain) =
                                     (fixed, fixed_state, fixed_err, Some(g));
@@ -302,7 +319,7 @@ impl<const N: usize> ArmIk<N> {
                 {
                     stage += 1;
                     l *= LOCATION_FIRST_FACTOR;
-                    err = self.error_at(&state, goal, l);
+                    err = self.judged(&state, q, goal, l);
                     stalls = 0;
                     checkpoint = err.weighted_norm();
                     continue;

@@ -4,6 +4,7 @@
 use nalgebra::{Matrix3, SMatrix, Vector3, Vector6};
 
 use super::task::GoalError;
+use super::yielding::{yielding_target, YieldTerms};
 use crate::arm::ArmQ;
 
 /// The compliant step with the wrist's location before the hand's
@@ -23,10 +24,14 @@ use crate::arm::ArmQ;
 /// place and the hand turns as near as it can within the position's null
 /// space — a fixed point of the iteration, so tracking from it stays there
 /// instead of trading position for orientation anew every frame.
+///
+/// With `yielding` the orientation's target is weighted down near the joint
+/// limits ([`yielding_target`]).
 pub(super) fn prioritised_step<const N: usize>(
     j: &SMatrix<f64, 6, N>,
     mu: f64,
     e: &Vector6<f64>,
+    yielding: Option<&YieldTerms<N>>,
 ) -> Option<ArmQ<N>> {
     let j1 = j.fixed_rows::<3>(0).into_owned();
     let j2 = j.fixed_rows::<3>(3).into_owned();
@@ -38,13 +43,17 @@ pub(super) fn prioritised_step<const N: usize>(
     let e2 = Vector3::new(e[3], e[4], e[5]) - j2 * dq1;
     let j2n = j2 - (j2 * j1.transpose() * m1) * j1;
     let m2 = symmetric_inverse(&(j2n * j2n.transpose()), mu)?;
-    let dq = dq1 + j2n.transpose() * (m2 * e2);
+    let target = match yielding {
+        Some(terms) => yielding_target(&j2n, &m2, &e2, terms)?,
+        None => e2,
+    };
+    let dq = dq1 + j2n.transpose() * (m2 * target);
     dq.iter().all(|v| v.is_finite()).then_some(dq)
 }
 
 /// (A + μI)⁻¹ for a symmetric positive semi-definite 3×3 A and μ > 0, by
 /// cofactors; None when it is not positive definite.
-fn symmetric_inverse(a: &Matrix3<f64>, mu: f64) -> Option<Matrix3<f64>> {
+pub(super) fn symmetric_inverse(a: &Matrix3<f64>, mu: f64) -> Option<Matrix3<f64>> {
     let (a00, a01, a02) = (a[(0, 0)] + mu, a[(0, 1)], a[(0, 2)]);
     let (a11, a12, a22) = (a[(1, 1)] + mu, a[(1, 2)], a[(2, 2)] + mu);
     let c00 = a11 * a22 - a12 * a12;

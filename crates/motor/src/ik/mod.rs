@@ -40,10 +40,12 @@ mod goal;
 mod linalg;
 mod null_space;
 mod task;
+mod yielding;
 
 pub use comfort::Comfort;
 pub use goal::{hand_orientation, ArmGoal, OrientationGoal};
 pub use null_space::SETTLED_DRIFT;
+pub use yielding::OrientationYield;
 
 use crate::arm::{ArmBase, ArmModel, ArmQ, ArmState};
 use crate::clearance::Clearance;
@@ -79,6 +81,10 @@ pub struct IkSettings<const N: usize> {
     /// A safety bound; the solver normally stops on tolerance or stall.
     pub max_iterations: usize,
     pub comfort: Comfort<N>,
+    /// The hand's orientation gives way near the joint limits (a soft task
+    /// in the position's null space, [`OrientationYield`]); `None`: an
+    /// exact orientation wherever the arm can reach it.
+    pub orientation_yield: Option<OrientationYield>,
 }
 
 impl<const N: usize> Default for IkSettings<N> {
@@ -96,6 +102,7 @@ impl<const N: usize> Default for IkSettings<N> {
                 exponent: 4.0,
                 rate: 4.0,
             },
+            orientation_yield: None,
         }
     }
 }
@@ -139,6 +146,13 @@ impl<const N: usize> ArmIk<N> {
     /// ([`ShoulderRhythm`]; 9-DOF arms only, a 7-DOF arm is unchanged).
     pub fn with_shoulder_rhythm(mut self) -> Self {
         self.rhythm = ShoulderRhythm::for_model(&self.model);
+        self
+    }
+
+    /// The same solver with the hand's orientation yielding near the joint
+    /// limits ([`OrientationYield`], its default parameters).
+    pub fn with_orientation_yield(mut self) -> Self {
+        self.settings.orientation_yield = Some(OrientationYield::default());
         self
     }
 

@@ -13,6 +13,9 @@ pub(super) struct GoalError {
     pub(super) e: Vector6<f64>,
     pub(super) position: f64,
     pub(super) angle: f64,
+    /// The barrier B(q) of the orientation's yield near the limits, m²
+    /// (0 without it, or for a position-only goal).
+    pub(super) barrier: f64,
 }
 
 impl GoalError {
@@ -20,15 +23,33 @@ impl GoalError {
         self.e.norm()
     }
 
-    /// The weighted orientation part's length.
+    /// The weighted orientation part's length; with the yield near the
+    /// limits, √(2Φ) for Φ = ½|e₂|² + B, what the descent lowers.
     pub(super) fn orientation_norm(&self) -> f64 {
-        self.e.fixed_rows::<3>(3).norm()
+        let e2 = self.e.fixed_rows::<3>(3).norm_squared();
+        (e2 + 2.0 * self.barrier).sqrt()
     }
 }
 
 impl<const N: usize> ArmIk<N> {
     pub(super) fn error(&self, state: &ArmState<N>, goal: &ArmGoal) -> GoalError {
         self.error_at(state, goal, self.settings.orientation_length)
+    }
+
+    /// [`ArmIk::error_at`] with the yield's barrier of `q` (for goals with
+    /// an orientation).
+    pub(super) fn judged(
+        &self,
+        state: &ArmState<N>,
+        q: &ArmQ<N>,
+        goal: &ArmGoal,
+        l: f64,
+    ) -> GoalError {
+        let mut err = self.error_at(state, goal, l);
+        if !matches!(goal.orientation, OrientationGoal::Free) {
+            err.barrier = self.yield_cost(q);
+        }
+        err
     }
 
     /// The error with orientation weighted by the length `l`.
@@ -56,6 +77,7 @@ impl<const N: usize> ArmIk<N> {
             e: Vector6::new(dp.x, dp.y, dp.z, l * w.x, l * w.y, l * w.z),
             position: dp.norm(),
             angle: w.norm(),
+            barrier: 0.0,
         }
     }
 

@@ -127,7 +127,9 @@ impl<'a> Performer<'a> {
                 base: model.base(&queue.body, &queue.rest),
                 q: model.read(&queue.rest),
                 ik: if queue.settings.shoulder_rhythm {
-                    ArmIk::new(model).with_shoulder_rhythm()
+                    ArmIk::new(model)
+                        .with_shoulder_rhythm()
+                        .with_orientation_yield()
                 } else {
                     ArmIk::new(model)
                 },
