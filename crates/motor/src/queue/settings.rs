@@ -23,9 +23,11 @@ pub struct QueueSettings {
     /// of in one frame, whatever the frame rate.
     pub max_joint_speed: f64,
     /// Drive each clavicle's elevation by its humerus's elevation
-    /// ([`crate::rhythm::ShoulderRhythm`]) instead of leaving it to the IK.
-    /// Off by default: with it, a hold whose orientation the arm cannot quite
-    /// reach drifts by ≈ 4 µm a frame (docs/motor.md, "Known limits").
+    /// ([`crate::rhythm::ShoulderRhythm`]) instead of leaving it to the IK,
+    /// the hand's orientation yielding near the joint limits
+    /// ([`crate::ik::OrientationYield`]). Off by default: with it, forearms
+    /// pass through the torso on joint-space moves from and to rest
+    /// (docs/motor.md, "Posture").
     pub shoulder_rhythm: bool,
     /// Keep each arm's elbow, forearm and hand out of the body's capsules
     /// and the other arm ([`crate::clearance`]) through the IK's null space.
