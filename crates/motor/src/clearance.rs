@@ -187,7 +187,9 @@ pub struct MovedGoal {
 
 impl Clearance {
     /// A wrist goal moved out of the body (trunk, head, thighs; not the
-    /// other arm) onto its soft surface; the goal itself when it is outside.
+    /// other arm) onto its soft surface, the wrist centre kept the wrist's
+    /// own radius (the forearm capsule's) off it; the goal itself when it is
+    /// farther out.
     pub fn surface_goal(&self, goal: &Vector3<f64>) -> (Vector3<f64>, Option<MovedGoal>) {
         let mut p = *goal;
         let mut deepest: Option<(BodyPart, f64)> = None;
@@ -202,7 +204,9 @@ impl Clearance {
                     continue;
                 }
                 let (d, n) = c.depth(&p);
-                let push = surface_push(d);
+                // The wrist centre stays its own radius off the surface, so
+                // the wrist's skin, not its centre, meets the body's.
+                let push = surface_push(d + self.own_radii.1);
                 if push > 0.0 {
                     p += n * push;
                     if d > 0.0 && deepest.is_none_or(|(_, x)| d > x) {
@@ -327,9 +331,12 @@ mod tests {
             .iter()
             .map(|o| o.depth(&p).0)
             .fold(f64::NEG_INFINITY, f64::max);
-        assert!(depth_after <= 0.0 && depth_after > -0.005, "{depth_after}");
+        // The wrist's centre ends its own radius (the forearm's) off the
+        // chest: the wrist's skin touches it.
+        let skin = depth_after + c.own_radii.1;
+        assert!(skin <= 0.0 && skin > -0.005, "{depth_after}");
         // Far outside: untouched; the push is continuous across the blend.
-        let out = mid + Vector3::z() * (torso.radius + 0.1);
+        let out = mid + Vector3::z() * (torso.radius + c.own_radii.1 + 0.1);
         assert_eq!(c.surface_goal(&out).0, out);
         let mut last = None;
         for i in 0..=400 {
