@@ -1,5 +1,7 @@
 //! The process-wide eSpeak NG engine. eSpeak keeps global state and is not
-//! thread-safe: every call into it happens while [`ENGINE_LOCK`] is held.
+//! thread-safe: every call into it in this process, and every fork of a
+//! copy that speaks (fresh.rs), happens while [`ENGINE_LOCK`] is held; the
+//! copies speak without it, each in its own process.
 
 use std::ffi::{c_int, c_short, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -7,9 +9,9 @@ use std::ptr;
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use super::ffi::{self, Api, Event};
-use super::fresh::{in_fresh_copy, Outcome};
+use super::fresh::{spawn_copy, Outcome};
 
-/// Serializes every call into the library.
+/// Serializes every call into the library in this process and every fork.
 static ENGINE_LOCK: Mutex<()> = Mutex::new(());
 /// The library, loaded and initialized once per process (or the reason it could not be).
 static ENGINE: OnceLock<Result<Engine, String>> = OnceLock::new();
@@ -116,9 +118,12 @@ pub fn with_engine<R>(f: impl FnOnce(&Engine) -> R) -> Result<R, String> {
 }
 
 /// Runs `job` on a fresh copy of the engine as initialization left it
-/// (fresh.rs): for everything that speaks or selects a voice.
+/// (fresh.rs): for everything that speaks or selects a voice. The lock is
+/// held while the copy is made, not while it runs, so several threads'
+/// jobs run in parallel.
 pub fn with_fresh_engine(job: impl FnOnce(&Engine) -> Outcome) -> Result<Outcome, String> {
-    with_engine(|engine| in_fresh_copy(engine, job))?
+    let child = with_engine(|engine| spawn_copy(engine, job))??;
+    child.answer()
 }
 
 impl Engine {

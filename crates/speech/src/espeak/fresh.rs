@@ -15,11 +15,18 @@
 //! spoken before. A crash of the library in the child is an error of that
 //! one text, not of the process.
 //!
-//! The child only runs eSpeak (its own thread's code: under the engine
-//! lock, which also keeps two forks from overlapping), the callback, and
-//! `write` and `_exit`; memory allocation after `fork` in a threaded
-//! process is safe with glibc, which resets its allocator's locks in the
-//! child.
+//! The child only runs eSpeak, the callback, and `write` and `_exit`;
+//! memory allocation after `fork` in a threaded process is safe with
+//! glibc, which resets its allocator's locks in the child. The engine lock
+//! is held only while the child is made ([`spawn_copy`]: the pipe, the
+//! fork, and closing the parent's copy of the pipe's write end), not while
+//! it speaks: the parent never speaks itself, so the engine it forks from
+//! never changes, and the lock keeps only what the parent does call
+//! (the voice list, the sample rate) from running during a fork, and keeps
+//! a second child from inheriting the write end of the first one's pipe
+//! (which would hold back the first one's end of answer until the second
+//! exited). Syntheses of several threads thus run in parallel, each in its
+//! own child.
 
 use std::ffi::c_int;
 use std::fs::File;
@@ -52,12 +59,16 @@ pub enum Outcome {
     Rejected(String),
 }
 
-/// Runs `job` on a fresh copy of `engine` (see the module documentation).
-/// Must be called with the engine lock held.
-pub fn in_fresh_copy(
-    engine: &Engine,
-    job: impl FnOnce(&Engine) -> Outcome,
-) -> Result<Outcome, String> {
+/// A copy of the engine running a job, not yet answered.
+pub struct Child {
+    pid: libc::pid_t,
+    pipe: File,
+}
+
+/// Starts `job` on a fresh copy of `engine` (see the module
+/// documentation). Must be called with the engine lock held; the answer
+/// ([`Child::answer`]) is waited for without it.
+pub fn spawn_copy(engine: &Engine, job: impl FnOnce(&Engine) -> Outcome) -> Result<Child, String> {
     let mut fds = [0 as c_int; 2];
     // SAFETY: `fds` has room for the two descriptors pipe2 writes.
     if unsafe { libc::pipe2(fds.as_mut_ptr(), libc::O_CLOEXEC) } != 0 {
@@ -92,14 +103,21 @@ pub fn in_fresh_copy(
     }
     // SAFETY: the write end is the child's now; the read end becomes the File's.
     unsafe { libc::close(write_end) };
-    let mut pipe = unsafe { File::from_raw_fd(read_end) };
-    let answer = read_answer(&mut pipe, pid);
-    reap(pid);
-    let bytes = answer?;
-    decode(&bytes).ok_or_else(|| {
-        "the copy of eSpeak NG ended without an answer (the library crashed on this text)"
-            .to_string()
-    })
+    let pipe = unsafe { File::from_raw_fd(read_end) };
+    Ok(Child { pid, pipe })
+}
+
+impl Child {
+    /// What the child answers (it is then reaped); needs no lock.
+    pub fn answer(mut self) -> Result<Outcome, String> {
+        let answer = read_answer(&mut self.pipe, self.pid);
+        reap(self.pid);
+        let bytes = answer?;
+        decode(&bytes).ok_or_else(|| {
+            "the copy of eSpeak NG ended without an answer (the library crashed on this text)"
+                .to_string()
+        })
+    }
 }
 
 /// Everything the child writes, waiting at most [`CHILD_TIMEOUT`]; a child
