@@ -30,6 +30,23 @@ impl AnimationQueue {
         fps: f64,
         min_duration: f64,
     ) -> Result<(Clip, Vec<MotorWarning>), MotorError> {
+        let frames = self.frame_count(fps, min_duration)?;
+        let mut clip = Clip::new(self.body.clone(), fps).map_err(|_| MotorError::FrameRate(fps))?;
+        clip.frames.reserve(frames);
+        let mut performer = self.performer();
+        for i in 0..frames {
+            let pose = performer.sample(i as f64 / fps).clone();
+            clip.push(pose)
+                .map_err(|e| MotorError::Plan(format!("frame {i}: {e}")))?;
+        }
+        Ok((clip, performer.finish()))
+    }
+
+    /// How many frames [`render`](AnimationQueue::render) makes at `fps`
+    /// for at least `min_duration` seconds (frame `i` at `i / fps`), or why
+    /// it refuses; for rendering frame by frame with a
+    /// [`performer`](AnimationQueue::performer).
+    pub fn frame_count(&self, fps: f64, min_duration: f64) -> Result<usize, MotorError> {
         if !(fps.is_finite() && fps > 0.0) {
             return Err(MotorError::FrameRate(fps));
         }
@@ -45,16 +62,7 @@ impl AnimationQueue {
                 "the clip would have {frames:.0} frames ({end:.1} s at {fps} fps); at most {MAX_FRAMES:.0} are rendered"
             )));
         }
-        let frames = frames as usize + 1;
-        let mut clip = Clip::new(self.body.clone(), fps).map_err(|_| MotorError::FrameRate(fps))?;
-        clip.frames.reserve(frames);
-        let mut performer = self.performer();
-        for i in 0..frames {
-            let pose = performer.sample(i as f64 / fps).clone();
-            clip.push(pose)
-                .map_err(|e| MotorError::Plan(format!("frame {i}: {e}")))?;
-        }
-        Ok((clip, performer.finish()))
+        Ok(frames as usize + 1)
     }
 }
 
