@@ -1,6 +1,7 @@
 //! The `gestus` command-line tool: parses arguments and calls the stage
 //! libraries; no animation maths lives here.
 
+mod clip_outputs;
 mod commands;
 mod failure;
 mod input;

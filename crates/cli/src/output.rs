@@ -32,7 +32,7 @@ pub enum Content<'a> {
 
 impl Content<'_> {
     /// Writes the content to `out`; the message says why it could not.
-    fn write_to(&self, mut out: impl Write) -> Result<(), String> {
+    pub fn write_to(&self, mut out: impl Write) -> Result<(), String> {
         match self {
             Content::Bytes(bytes) => out
                 .write_all(bytes)
@@ -193,65 +193,176 @@ fn cannot_write(path: &Path, e: impl std::fmt::Display) -> Failure {
     Failure::Environment(format!("{}: {e}", path.display()))
 }
 
-/// Writes every file: two naming one file are refused first; the regular
-/// files' temporary files next, and if one cannot be written the others are
-/// removed and no target is touched; then pipes and devices, which cannot be
-/// taken back; then the regular files are renamed into place.
-pub fn write_all(files: &[Rendered]) -> Result<(), Failure> {
-    check_distinct(files.iter().map(|f| f.path.as_path()))?;
-    let mut replaced: Vec<(PathBuf, PathBuf, &Path)> = Vec::with_capacity(files.len());
-    let mut direct: Vec<(Target, &Rendered)> = Vec::new();
-    let remove_partials = |written: &[(PathBuf, PathBuf, &Path)]| {
-        for (tmp, _, _) in written {
+/// One output being written: its bytes go to a staging file (beside a
+/// regular target, to be renamed over it; for a pipe, a device or standard
+/// output, a nameless temporary file, to be copied there), which
+/// [`commit`] puts in place. Dropped without a commit, it leaves nothing
+/// behind.
+pub struct Staged {
+    /// The output as the user named it.
+    pub path: PathBuf,
+    file: std::fs::File,
+    place: Place,
+    committed: bool,
+}
+
+/// Where a staging file goes when every output is complete.
+enum Place {
+    /// Renamed from `tmp` over `target`.
+    Rename { tmp: PathBuf, target: PathBuf },
+    /// Copied to standard output.
+    Stdout,
+    /// Copied into a pipe, device or terminal.
+    Direct(PathBuf),
+}
+
+/// A file open for reading and writing whose name is removed at once: it
+/// lives as long as its handle, so nothing is left whatever happens.
+fn nameless(dir: &Path, stem: &str) -> std::io::Result<std::fs::File> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static COUNT: AtomicUsize = AtomicUsize::new(0);
+    let n = COUNT.fetch_add(1, Ordering::Relaxed);
+    let path = dir.join(format!(".{stem}.{}.{n}.partial", std::process::id()));
+    let file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create_new(true)
+        .open(&path)?;
+    std::fs::remove_file(&path)?;
+    Ok(file)
+}
+
+impl Staged {
+    /// Opens the staging file of `path` (check the paths with
+    /// [`check_distinct`] first).
+    pub fn open(path: &Path) -> Result<Staged, Failure> {
+        let (file, place) = match target(path) {
+            Target::Replace(resolved) => {
+                let tmp = partial_path(&resolved)?;
+                let file = std::fs::OpenOptions::new()
+                    .read(true)
+                    .write(true)
+                    .create(true)
+                    .truncate(true)
+                    .open(&tmp)
+                    .map_err(|e| cannot_write(path, format!("cannot write: {e}")))?;
+                let place = Place::Rename {
+                    tmp,
+                    target: resolved,
+                };
+                (file, place)
+            }
+            other => {
+                let file = nameless(&std::env::temp_dir(), "gestus-output").map_err(|e| {
+                    cannot_write(path, format!("cannot make a temporary file: {e}"))
+                })?;
+                let place = match other {
+                    Target::Direct(p) => Place::Direct(p),
+                    _ => Place::Stdout,
+                };
+                (file, place)
+            }
+        };
+        Ok(Staged {
+            path: path.to_path_buf(),
+            file,
+            place,
+            committed: false,
+        })
+    }
+
+    /// The staging file, to write the output into.
+    pub fn file(&mut self) -> &mut std::fs::File {
+        &mut self.file
+    }
+
+    /// Another handle on the staging file (the same file and position),
+    /// for an encoder that owns its writer.
+    pub fn handle(&self) -> Result<std::fs::File, String> {
+        self.file
+            .try_clone()
+            .map_err(|e| format!("{}: cannot write: {e}", self.path.display()))
+    }
+
+    /// A nameless temporary file beside the staging file (on the same file
+    /// system), for a part of the output written out of order.
+    pub fn scratch(&self) -> Result<std::fs::File, Failure> {
+        let dir = match &self.place {
+            Place::Rename { tmp, .. } => tmp
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .map_or_else(|| PathBuf::from("."), Path::to_path_buf),
+            Place::Stdout | Place::Direct(_) => std::env::temp_dir(),
+        };
+        nameless(&dir, "gestus-scratch")
+            .map_err(|e| cannot_write(&self.path, format!("cannot make a temporary file: {e}")))
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if let (false, Place::Rename { tmp, .. }) = (self.committed, &self.place) {
             let _ = std::fs::remove_file(tmp);
         }
-    };
-    for file in files {
-        match target(&file.path) {
-            Target::Replace(resolved) => {
-                let result = partial_path(&resolved).and_then(|tmp| {
-                    std::fs::File::create(&tmp)
-                        .map_err(|e| format!("cannot write: {e}"))
-                        .and_then(|f| file.content.write_to(f))
-                        .map_err(|e| {
-                            let _ = std::fs::remove_file(&tmp);
-                            cannot_write(&file.path, e)
-                        })?;
-                    Ok(tmp)
-                });
-                match result {
-                    Ok(tmp) => replaced.push((tmp, resolved, &file.path)),
-                    Err(failure) => {
-                        remove_partials(&replaced);
-                        return Err(failure);
-                    }
-                }
+    }
+}
+
+/// Puts every staged output in place: first the pipes, devices and
+/// standard output, which cannot be taken back, then the regular files by
+/// renaming. If one fails, the regular files not yet renamed are left
+/// untouched (their staging files removed).
+pub fn commit(mut staged: Vec<Staged>) -> Result<(), Failure> {
+    use std::io::{Seek, SeekFrom};
+    for s in staged.iter_mut() {
+        let copied = match &s.place {
+            Place::Rename { .. } => continue,
+            Place::Stdout => s
+                .file
+                .seek(SeekFrom::Start(0))
+                .and_then(|_| std::io::copy(&mut s.file, &mut std::io::stdout().lock()))
+                .and_then(|_| std::io::stdout().flush()),
+            Place::Direct(path) => {
+                std::fs::OpenOptions::new()
+                    .write(true)
+                    .open(path)
+                    .and_then(|mut out| {
+                        s.file.seek(SeekFrom::Start(0))?;
+                        std::io::copy(&mut s.file, &mut out)?;
+                        out.flush()
+                    })
             }
-            other => direct.push((other, file)),
-        }
-    }
-    for (target, file) in &direct {
-        let written = match target {
-            Target::Stdout => file.content.write_to(std::io::stdout().lock()),
-            Target::Direct(path) => std::fs::OpenOptions::new()
-                .write(true)
-                .open(path)
-                .map_err(|e| format!("cannot write: {e}"))
-                .and_then(|f| file.content.write_to(f)),
-            Target::Replace(_) => Ok(()),
         };
-        if let Err(e) = written {
-            remove_partials(&replaced);
-            return Err(cannot_write(&file.path, e));
-        }
+        copied.map_err(|e| cannot_write(&s.path, format!("cannot write: {e}")))?;
     }
-    for (k, (tmp, resolved, path)) in replaced.iter().enumerate() {
-        if let Err(e) = std::fs::rename(tmp, resolved) {
-            remove_partials(&replaced[k..]);
-            return Err(cannot_write(path, e));
+    for s in staged.iter_mut() {
+        if let Place::Rename { tmp, target } = &s.place {
+            std::fs::rename(tmp, target).map_err(|e| cannot_write(&s.path, e))?;
         }
+        s.committed = true;
     }
     Ok(())
+}
+
+/// Writes every file: two naming one file are refused first; every
+/// content is then written to its staging file, and if one cannot be
+/// written none of the targets is touched; then [`commit`].
+pub fn write_all(files: &[Rendered]) -> Result<(), Failure> {
+    check_distinct(files.iter().map(|f| f.path.as_path()))?;
+    commit(stage(files)?)
+}
+
+/// Writes every content to its staging file; if one cannot be written,
+/// the others are removed.
+pub fn stage(files: &[Rendered]) -> Result<Vec<Staged>, Failure> {
+    let mut staged = Vec::with_capacity(files.len());
+    for file in files {
+        let mut s = Staged::open(&file.path)?;
+        file.content
+            .write_to(s.file())
+            .map_err(|e| cannot_write(&file.path, e))?;
+        staged.push(s);
+    }
+    Ok(staged)
 }
 
 /// Writes `bytes` to `path` as [`write_all`] does.

@@ -131,3 +131,43 @@ fn a_named_pipe_receives_the_output() {
     use std::os::unix::fs::FileTypeExt;
     assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
 }
+
+#[test]
+fn a_file_that_fails_while_its_frames_stream_leaves_nothing_half_written() {
+    let dir = scratch_dir("output-midway");
+    let json = dir.join("clip.json");
+    let bvh = dir.join("clip.bvh");
+    let fb = dir.join("fb.xml");
+    std::fs::write(&json, "the old clip").unwrap();
+    // No file may grow past 64 KiB (bash counts 1024-byte blocks); with
+    // SIGXFSZ ignored a write past it fails (EFBIG). The JSON clip of the
+    // example is about 700 kB, so it fails after some hundred frames.
+    let out = std::process::Command::new("bash")
+        .arg("-c")
+        .arg("trap '' XFSZ; ulimit -f 64; exec \"$@\"")
+        .arg("bash")
+        .arg(env!("CARGO_BIN_EXE_gestus"))
+        .args(["realize", "--speech", "estimator"])
+        .arg(example("beats.xml"))
+        .arg("-o")
+        .arg(&bvh)
+        .arg("-o")
+        .arg(&json)
+        .arg("--feedback")
+        .arg(&fb)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("clip.json") && stderr.contains("File too large"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read_to_string(&json).unwrap(), "the old clip");
+    assert!(!bvh.exists() && !fb.exists(), "{stderr}");
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, ["clip.json"], "no staging file is left");
+}

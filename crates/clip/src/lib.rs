@@ -136,26 +136,7 @@ impl Clip {
 
     /// Appends a frame, checking that it fits the body and is finite.
     pub fn push(&mut self, pose: Pose) -> Result<(), ClipError> {
-        let frame = self.frames.len();
-        if pose.q.len() != self.body.dofs.len() {
-            return Err(ClipError::WrongDofCount {
-                frame,
-                expected: self.body.dofs.len(),
-                found: pose.q.len(),
-            });
-        }
-        if let Some(i) = pose.q.iter().position(|v| !v.is_finite()) {
-            return Err(ClipError::NotFinite {
-                frame,
-                dof: self.body.dofs[i].name.clone(),
-            });
-        }
-        if !pose.root_position.iter().all(|v| v.is_finite()) {
-            return Err(ClipError::NotFinite {
-                frame,
-                dof: "root position".into(),
-            });
-        }
+        check_frame(&self.body, self.frames.len(), &pose)?;
         self.frames.push(pose);
         Ok(())
     }
@@ -203,6 +184,61 @@ impl Clip {
     /// World position of one joint centre at every frame.
     pub fn joint_track(&self, joint: JointId) -> Vec<Vector3<f64>> {
         self.point_track(&self.body.centre(joint))
+    }
+}
+
+/// Whether `pose` can be frame `frame` of a clip of `body`: one value per
+/// DOF, every value finite (what [`Clip::push`] checks).
+pub fn check_frame(body: &Body, frame: usize, pose: &Pose) -> Result<(), ClipError> {
+    if pose.q.len() != body.dofs.len() {
+        return Err(ClipError::WrongDofCount {
+            frame,
+            expected: body.dofs.len(),
+            found: pose.q.len(),
+        });
+    }
+    if let Some(i) = pose.q.iter().position(|v| !v.is_finite()) {
+        return Err(ClipError::NotFinite {
+            frame,
+            dof: body.dofs[i].name.clone(),
+        });
+    }
+    if !pose.root_position.iter().all(|v| v.is_finite()) {
+        return Err(ClipError::NotFinite {
+            frame,
+            dof: "root position".into(),
+        });
+    }
+    Ok(())
+}
+
+/// What a file of a clip needs to know before its first frame, for
+/// writing the frames as they are rendered instead of from a whole
+/// [`Clip`]: the body, the frame rate, how many frames will come and the
+/// speech along them.
+#[derive(Debug, Clone, Copy)]
+pub struct ClipHead<'a> {
+    pub body: &'a Body,
+    pub fps: f64,
+    /// Frames that will follow, frame `i` at `i / fps` seconds.
+    pub frames: usize,
+    pub speech: Option<&'a SpeechTrack>,
+}
+
+impl<'a> ClipHead<'a> {
+    /// The head of a whole clip.
+    pub fn of(clip: &'a Clip) -> ClipHead<'a> {
+        ClipHead {
+            body: &clip.body,
+            fps: clip.fps,
+            frames: clip.frames.len(),
+            speech: clip.speech.as_ref(),
+        }
+    }
+
+    /// Time of the last frame, seconds (as [`Clip::duration`]).
+    pub fn duration(&self) -> f64 {
+        self.frames.saturating_sub(1) as f64 / self.fps
     }
 }
 

@@ -22,6 +22,7 @@ pub mod glb;
 pub mod json;
 mod number;
 pub mod rotation;
+pub mod spill;
 mod stream;
 
 use std::path::Path;

@@ -35,14 +35,16 @@ impl<W: Write> Stream<W> {
         Ok(())
     }
 
-    /// Writes what is buffered and flushes the writer.
-    pub fn finish(mut self) -> Result<(), ExportError> {
+    /// Writes what is buffered, flushes the writer and hands it back.
+    pub fn into_inner(mut self) -> Result<W, ExportError> {
         self.out.write_all(&self.buf).map_err(write_error)?;
-        self.out.flush().map_err(write_error)
+        self.buf.clear();
+        self.out.flush().map_err(write_error)?;
+        Ok(self.out)
     }
 }
 
-fn write_error(e: std::io::Error) -> ExportError {
+pub(crate) fn write_error(e: std::io::Error) -> ExportError {
     ExportError::Write {
         message: e.to_string(),
     }

@@ -32,6 +32,7 @@ mod prediction;
 mod realize;
 mod refusal;
 pub mod speech;
+mod stream;
 mod times_only;
 mod warnings;
 
@@ -41,4 +42,5 @@ pub use prediction::{predicted_behaviours, PredictedBehaviour};
 pub use realize::{AudioWanted, Pipeline, PlannedBml, Realization, Utterance};
 pub use refusal::{Problem, ReadError, Refusal};
 pub use speech::{choose_provider, ChosenSpeech, SpeechProblem, VoiceOption};
+pub use stream::{ClipCollector, FrameSink, Rendered, Streamed};
 pub use warnings::{motor_warning, murml_warning};

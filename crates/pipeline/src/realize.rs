@@ -3,7 +3,7 @@
 //! the speech track, mix the speech audio and write the BML feedback.
 
 use gestus_body::Body;
-use gestus_clip::Clip;
+use gestus_clip::{Clip, SpeechTrack};
 use gestus_gestuary::{Bindings, GestuaryError, Lexicon, MurmlDocument};
 use gestus_motor::{plan_programs, AnimationQueue, MotorPlanSettings};
 use gestus_plan::MovementPlan;
@@ -19,6 +19,7 @@ use crate::durations::{retimed_warning, MotorModel};
 use crate::prediction::{predicted_behaviours, PredictedBehaviour};
 use crate::refusal::{Problem, ReadError, Refusal};
 use crate::speech;
+use crate::stream::{render_into, ClipCollector, FrameSink, RenderFailure, Rendered};
 use crate::times_only::TimesOnly;
 use crate::warnings::{motor_warning, murml_warning};
 
@@ -213,6 +214,20 @@ impl<'a> Pipeline<'a> {
     /// Realizes `text`, BML 1.0 or a MURML utterance (told apart by the root
     /// element); `name` stands for the file in messages. Nothing is written.
     pub fn realize(&self, name: &str, text: &str) -> Result<Realization, Refusal> {
+        let mut collector = ClipCollector::default();
+        let (mut realization, _) = self.realize_with(name, text, &mut collector)?;
+        realization.clip = collector.into_clip();
+        Ok(realization)
+    }
+
+    /// [`Pipeline::realize`] with the frames going to `sink` (the
+    /// realization's `clip` is `None`).
+    pub(crate) fn realize_with(
+        &self,
+        name: &str,
+        text: &str,
+        sink: &mut dyn FrameSink,
+    ) -> Result<(Realization, Option<Rendered>), Refusal> {
         if self.audio == AudioWanted::Required && self.planner.speech.audio_sample_rate().is_none()
         {
             return Err(Refusal::new(
@@ -223,8 +238,8 @@ impl<'a> Pipeline<'a> {
             ));
         }
         match read_bml(name, text) {
-            Ok(doc) => self.realize_bml(name, doc),
-            Err(e) if may_be_murml(&e) => self.realize_murml(name, text, &e),
+            Ok(doc) => self.realize_bml(name, doc, sink),
+            Err(e) if may_be_murml(&e) => self.realize_murml(name, text, &e, sink),
             Err(e) => Err(Refusal::new(Problem::Unreadable(e.into()), Vec::new())),
         }
     }
@@ -259,7 +274,12 @@ impl<'a> Pipeline<'a> {
         })
     }
 
-    fn realize_bml(&self, name: &str, doc: Document) -> Result<Realization, Refusal> {
+    fn realize_bml(
+        &self,
+        name: &str,
+        doc: Document,
+        sink: &mut dyn FrameSink,
+    ) -> Result<(Realization, Option<Rendered>), Refusal> {
         if let Err(e) = self.limits.check_document(&doc) {
             return Err(Refusal::new(Problem::Limit(e), doc.warnings));
         }
@@ -294,32 +314,40 @@ impl<'a> Pipeline<'a> {
             }
         }
         let mut extra = planned.warnings.clone();
-        let clip = match self.animate(name, &planned.plan, schedule, Some(&doc)) {
-            Ok(Some((mut clip, motor))) => {
-                clip.speech = speech::track(schedule);
+        let track = speech::track(schedule);
+        let rendered = match self.animate(
+            name,
+            &planned.plan,
+            schedule,
+            Some(&doc),
+            track.as_ref(),
+            sink,
+        ) {
+            Ok(Some((rendered, motor))) => {
                 extra.extend(motor.iter().cloned());
                 warnings.extend(motor);
-                Some(clip)
+                Some(rendered)
             }
             Ok(None) => None,
             Err(problem) => return Err(Refusal::new(problem, warnings)),
         };
-        let length = clip.as_ref().map_or_else(
+        let length = rendered.as_ref().map_or_else(
             || planned.plan.end_time().max(schedule.speech_end()),
-            |c| c.duration(),
+            |r| r.duration(),
         );
         let audio = match self.audio(schedule, length) {
             Ok(a) => a,
             Err(problem) => return Err(Refusal::new(problem, warnings)),
         };
         let feedback = write_feedback(&doc, schedule, &extra);
-        Ok(Realization {
+        let realization = Realization {
             utterance: Utterance::Bml { doc, planned },
-            clip,
+            clip: None,
             feedback,
             warnings,
             audio,
-        })
+        };
+        Ok((realization, rendered))
     }
 
     fn realize_murml(
@@ -327,7 +355,8 @@ impl<'a> Pipeline<'a> {
         name: &str,
         text: &str,
         bml_error: &BmlError,
-    ) -> Result<Realization, Refusal> {
+        sink: &mut dyn FrameSink,
+    ) -> Result<(Realization, Option<Rendered>), Refusal> {
         // The position is the MURML reader's: the text is well-formed XML
         // that is not BML, so what stopped it is in its MURML.
         let unreadable = |message: String, pos: Option<SourcePos>| {
@@ -378,17 +407,17 @@ impl<'a> Pipeline<'a> {
             blocks: Vec::new(),
             warnings: Vec::new(),
         };
-        let clip = match self.animate(name, &instance.plan, &no_speech, None) {
-            Ok(Some((clip, motor))) => {
+        let rendered = match self.animate(name, &instance.plan, &no_speech, None, None, sink) {
+            Ok(Some((rendered, motor))) => {
                 warnings.extend(motor);
-                Some(clip)
+                Some(rendered)
             }
             Ok(None) => None,
             Err(problem) => return Err(Refusal::new(problem, warnings)),
         };
-        let length = clip
+        let length = rendered
             .as_ref()
-            .map_or_else(|| instance.plan.end_time(), |c| c.duration());
+            .map_or_else(|| instance.plan.end_time(), |r| r.duration());
         let audio = match self.audio(&no_speech, length) {
             Ok(a) => a,
             Err(problem) => return Err(Refusal::new(problem, warnings)),
@@ -400,26 +429,30 @@ impl<'a> Pipeline<'a> {
         }
         feedback.push_str(&plan_prediction(MURML_BLOCK, &instance.plan));
         feedback.push_str("</feedback>\n");
-        Ok(Realization {
+        let realization = Realization {
             utterance: Utterance::Murml {
                 plan: instance.plan,
             },
-            clip,
+            clip: None,
             feedback,
             warnings,
             audio,
-        })
+        };
+        Ok((realization, rendered))
     }
 
-    /// Renders the plan when motion is asked for, until the last movement
-    /// or the last speech ends; the motor warnings placed in `doc`.
+    /// Renders the plan into `sink` when motion is asked for, until the
+    /// last movement or the last speech ends; the motor warnings placed in
+    /// `doc`.
     fn animate(
         &self,
         name: &str,
         plan: &MovementPlan,
         schedule: &Schedule,
         doc: Option<&Document>,
-    ) -> Result<Option<(Clip, Vec<Warning>)>, Problem> {
+        track: Option<&SpeechTrack>,
+        sink: &mut dyn FrameSink,
+    ) -> Result<Option<(Rendered, Vec<Warning>)>, Problem> {
         if !self.motion {
             return Ok(None);
         }
@@ -438,12 +471,14 @@ impl<'a> Pipeline<'a> {
             .check_duration(name, rendered)
             .and_then(|()| self.limits.check_frames(name, rendered, self.fps))
             .map_err(Problem::Limit)?;
-        let (clip, more) = queue
-            .render(self.fps, until)
-            .map_err(|e| render_problem(name, e, plan, doc))?;
+        let (rendered, more) =
+            render_into(&queue, self.fps, until, track, sink).map_err(|e| match e {
+                RenderFailure::Motor(e) => render_problem(name, e, plan, doc),
+                RenderFailure::Sink(message) => Problem::Output(message),
+            })?;
         motor.extend(more);
         let warnings = motor.iter().map(|w| motor_warning(w, name, doc)).collect();
-        Ok(Some((clip, warnings)))
+        Ok(Some((rendered, warnings)))
     }
 
     /// The utterance's audio, `length` seconds from time zero.

@@ -44,6 +44,10 @@ pub enum Problem {
     /// names file, line and column where it can.
     #[error("{0}")]
     Limit(LimitExceeded),
+    /// A [`crate::FrameSink`] could not take a frame (a file could not be
+    /// written); the message is the sink's.
+    #[error("{0}")]
+    Output(String),
 }
 
 impl Problem {
@@ -57,7 +61,7 @@ impl Problem {
             | Problem::NoAudio(_)
             | Problem::Limit(_)
             | Problem::Unanimatable { .. } => true,
-            Problem::Motor { .. } | Problem::Audio(_) => false,
+            Problem::Motor { .. } | Problem::Audio(_) | Problem::Output(_) => false,
         }
     }
 }

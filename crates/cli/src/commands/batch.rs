@@ -15,10 +15,11 @@ use gestus_speech::ProviderChoice;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
+use crate::clip_outputs::ClipOutputs;
 use crate::commands::body::load_body;
 use crate::commands::realize::speech;
 use crate::failure::Failure;
-use crate::output::{write_all, Content, Rendered};
+use crate::output::{commit, stage, Content, Rendered};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -200,53 +201,58 @@ fn realize_one(
         message: format!("{name}: cannot read: {e}"),
         bad_input: true,
     })?;
-    let realized = pipeline.realize(&name, &text).map_err(|refusal| {
-        let why = refusal.problem.to_string();
-        Failed {
-            bad_input: refusal.problem.is_input_error(),
-            // Reading errors name the file already (with line and column).
-            message: if why.starts_with(&name) {
-                why
-            } else {
-                format!("{name}: {why}")
-            },
-        }
-    })?;
-    let Some(clip) = &realized.clip else {
+    let path = |kind: &Kind| out_dir.join(format!("{stem}.{}", kind.extension()));
+    let environment = |f: Failure| Failed {
+        bad_input: f.exit_code() == 2,
+        message: f.to_string(),
+    };
+    let clip_paths: Vec<PathBuf> = kinds
+        .iter()
+        .filter(|k| matches!(k, Kind::Clip(_)))
+        .map(path)
+        .collect();
+    // The animation files are written as the frames are rendered, staged
+    // until every output of the file is complete.
+    let mut clips = ClipOutputs::open(&clip_paths, None).map_err(environment)?;
+    let streamed = pipeline
+        .realize_into(&name, &text, &mut clips)
+        .map_err(|refusal| {
+            let why = refusal.problem.to_string();
+            Failed {
+                bad_input: refusal.problem.is_input_error(),
+                // Reading errors name the file already (with line and column).
+                message: if why.starts_with(&name) {
+                    why
+                } else {
+                    format!("{name}: {why}")
+                },
+            }
+        })?;
+    let realized = &streamed.realization;
+    let Some(rendered) = streamed.rendered else {
         return Err(Failed {
             message: format!("{name}: no animation was made"),
             bad_input: false,
         });
     };
-    let wav = match kinds.contains(&Kind::Wav) {
-        true => Some(
-            realized
-                .wav()
-                .unwrap_or_else(|| Err("no audio was made".into()))
-                .map_err(|e| Failed {
-                    message: format!("{name}: {e}"),
-                    bad_input: false,
-                })?,
-        ),
-        false => None,
-    };
-    let files: Vec<Rendered> = kinds
-        .iter()
-        .map(|kind| {
-            let path = out_dir.join(format!("{stem}.{}", kind.extension()));
-            let content = match kind {
-                Kind::Clip(format) => Content::Clip(clip, *format),
-                Kind::Wav => Content::Bytes(wav.clone().unwrap_or_default()),
-            };
-            Rendered { path, content }
-        })
-        .collect();
-    write_all(&files).map_err(|f| Failed {
-        bad_input: f.exit_code() == 2,
-        message: f.to_string(),
-    })?;
+    let mut staged = clips.finish(None).map_err(environment)?;
+    if kinds.contains(&Kind::Wav) {
+        let wav = realized
+            .wav()
+            .unwrap_or_else(|| Err("no audio was made".into()))
+            .map_err(|e| Failed {
+                message: format!("{name}: {e}"),
+                bad_input: false,
+            })?;
+        let file = Rendered {
+            path: path(&Kind::Wav),
+            content: Content::Bytes(wav),
+        };
+        staged.extend(stage(std::slice::from_ref(&file)).map_err(environment)?);
+    }
+    commit(staged).map_err(environment)?;
     Ok(Done {
-        frames: clip.len(),
+        frames: rendered.frames,
         warnings: realized.warnings.len(),
     })
 }

@@ -10,16 +10,19 @@ use std::path::PathBuf;
 use gestus_avatar::Avatar;
 use gestus_export::glb::notes::{NoteStroke, NoteWarning, ViewerNotes};
 use gestus_gestuary::Lexicon;
-use gestus_pipeline::{choose_provider, AudioWanted, Pipeline, Problem, Realization, Refusal};
+use gestus_pipeline::{
+    choose_provider, AudioWanted, Pipeline, Problem, Realization, Refusal, Streamed,
+};
 use gestus_planner::bml::SyncName;
 use gestus_planner::limits::{Cap, Limits};
 use gestus_planner::planning::Scene;
 use gestus_planner::Warning;
 use gestus_speech::ProviderChoice;
 
+use crate::clip_outputs::ClipOutputs;
 use crate::commands::body::load_body;
 use crate::failure::Failure;
-use crate::output::{check_distinct, render_clip, write_all, Content, Rendered};
+use crate::output::{check_distinct, commit, stage, Content, Rendered, Staged};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -171,12 +174,18 @@ pub fn run(args: Args) -> Result<(), Failure> {
         AudioWanted::Required
     };
     pipeline.strict_speech = args.speech == ProviderChoice::Espeak;
-    let realized = pipeline.realize(&name, &text).map_err(|refusal| {
-        for w in &refusal.warnings {
-            print_warning(w);
-        }
-        refusal_failure(refusal, &outputs)
-    })?;
+    // The animation files are written as the frames are rendered, into
+    // staging files that are put in place only when every output is done.
+    let mut clips = ClipOutputs::open(&outputs.clips, avatar.as_ref())?;
+    let streamed = pipeline
+        .realize_into(&name, &text, &mut clips)
+        .map_err(|refusal| {
+            for w in &refusal.warnings {
+                print_warning(w);
+            }
+            refusal_failure(refusal, &outputs)
+        })?;
+    let realized = &streamed.realization;
     for w in &realized.warnings {
         print_warning(w);
     }
@@ -184,7 +193,8 @@ pub fn run(args: Args) -> Result<(), Failure> {
     if let Some(line) = realized.speech_summary() {
         eprintln!("{line}");
     }
-    write_outputs(&realized, &outputs, args.feedback.as_ref(), avatar.as_ref())
+    let staged = clips.finish(Some(&viewer_notes(realized)))?;
+    write_outputs(&streamed, staged, &outputs, args.feedback.as_ref())
 }
 
 /// What the viewer shows with a clip (kept in the `.glb`'s
@@ -228,40 +238,6 @@ fn viewer_notes(realized: &Realization) -> ViewerNotes {
     ViewerNotes { warnings, strokes }
 }
 
-/// Every animation file: a `.glb` is the avatar with the animation (when
-/// there is one) or the skinned gestus figure, both with the warnings in
-/// its extras; the other formats as the exporter writes them.
-fn render_animations<'a>(
-    realized: &Realization,
-    clip: &'a gestus_clip::Clip,
-    paths: &[PathBuf],
-    avatar: Option<&Avatar>,
-) -> Result<Vec<Rendered<'a>>, Failure> {
-    let gestus = viewer_notes(realized).to_json(clip);
-    let mut files = Vec::with_capacity(paths.len());
-    for path in paths {
-        if gestus_export::Format::from_path(path) != Some(gestus_export::Format::Glb) {
-            files.extend(render_clip(clip, std::slice::from_ref(path))?);
-            continue;
-        }
-        let bytes = match avatar {
-            Some(a) => a
-                .animate(clip, Some(gestus.clone()))
-                .map_err(|e| Failure::BadInput(e.to_string()))?,
-            None => gestus_export::glb::encode_with_extras(
-                clip,
-                Some(serde_json::json!({ "gestus": gestus.clone() })),
-            )
-            .map_err(|e| Failure::Environment(format!("{}: {e}", path.display())))?,
-        };
-        files.push(Rendered {
-            path: path.clone(),
-            content: Content::Bytes(bytes),
-        });
-    }
-    Ok(files)
-}
-
 /// Why the pipeline stopped, in terms of the command line.
 fn refusal_failure(refusal: Refusal, outputs: &Outputs) -> Failure {
     let wav = outputs
@@ -285,7 +261,8 @@ fn refusal_failure(refusal: Refusal, outputs: &Outputs) -> Failure {
         Problem::Unreadable(_)
         | Problem::Motor { .. }
         | Problem::Limit(_)
-        | Problem::Unanimatable { .. } => problem.to_string(),
+        | Problem::Unanimatable { .. }
+        | Problem::Output(_) => problem.to_string(),
     };
     if problem.is_input_error() {
         Failure::BadInput(message)
@@ -294,14 +271,16 @@ fn refusal_failure(refusal: Refusal, outputs: &Outputs) -> Failure {
     }
 }
 
-/// Writes every output (feedback, clips streamed as they are encoded, WAV);
-/// if anything fails, no regular file is replaced.
+/// Puts every output in place (the animation files already written and
+/// staged, then the feedback and the WAV); if anything fails, no regular
+/// file is replaced.
 fn write_outputs(
-    realized: &Realization,
+    streamed: &Streamed,
+    mut staged: Vec<Staged>,
     outputs: &Outputs,
     feedback: Option<&PathBuf>,
-    avatar: Option<&Avatar>,
 ) -> Result<(), Failure> {
+    let realized = &streamed.realization;
     let mut files = Vec::new();
     let mut notes = Vec::new();
     if let Some(path) = feedback {
@@ -311,15 +290,14 @@ fn write_outputs(
         });
         notes.push(format!("wrote {}", path.display()));
     }
-    if let Some(clip) = &realized.clip {
-        files.extend(render_animations(realized, clip, &outputs.clips, avatar)?);
+    if let Some(rendered) = &streamed.rendered {
         for path in &outputs.clips {
             notes.push(format!(
                 "wrote {} ({} frames at {} fps, {:.2} s)",
                 path.display(),
-                clip.len(),
-                clip.fps,
-                clip.duration()
+                rendered.frames,
+                rendered.fps,
+                rendered.duration()
             ));
         }
         if let Some(first) = outputs.wavs.first() {
@@ -333,7 +311,7 @@ fn write_outputs(
                 notes.push(format!(
                     "wrote {} ({:.2} s of speech audio from the clip's time zero, {} bytes)",
                     path.display(),
-                    clip.duration(),
+                    rendered.duration(),
                     wav.len()
                 ));
                 files.push(Rendered {
@@ -343,7 +321,8 @@ fn write_outputs(
             }
         }
     }
-    write_all(&files)?;
+    staged.extend(stage(&files)?);
+    commit(staged)?;
     for note in notes {
         eprintln!("{note}");
     }

@@ -22,7 +22,7 @@ mod read;
 mod write;
 
 pub use read::{BvhFile, BvhJoint, Channel};
-pub use write::{encode, write};
+pub use write::{encode, write, FrameWriter};
 
 use std::path::Path;
 

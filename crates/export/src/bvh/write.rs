@@ -3,8 +3,8 @@
 use std::fmt::Write as _;
 use std::io::Write;
 
-use gestus_body::{Body, JointId};
-use gestus_clip::Clip;
+use gestus_body::{Body, JointId, Pose};
+use gestus_clip::{Clip, ClipHead};
 
 use super::{layout, Layout};
 use crate::error::ExportError;
@@ -40,41 +40,86 @@ pub fn encode(clip: &Clip) -> Result<Vec<u8>, ExportError> {
 /// is checked before the first byte is written, so an encoding error
 /// leaves `out` untouched; an I/O error may leave it partly written.
 pub fn write(clip: &Clip, out: impl Write) -> Result<(), ExportError> {
-    let body = &clip.body;
     check(clip)?;
-    let layouts: Vec<Layout> = (0..body.joints.len()).map(|j| layout(body, j)).collect();
-    let children: Vec<Vec<JointId>> = (0..body.joints.len())
-        .map(|j| body.children(j).collect())
-        .collect();
-
-    let mut header = String::from("HIERARCHY\n");
-    write_joint(&mut header, body, &layouts, &children, 0, 0);
-    header.push_str("MOTION\n");
-    let _ = writeln!(header, "Frames: {}", clip.frames.len());
-    // The shortest decimal that reads back to 1/fps exactly.
-    let _ = writeln!(header, "Frame Time: {}", 1.0 / clip.fps);
-    let mut stream = Stream::new(out);
-    stream.buf.extend_from_slice(header.as_bytes());
-    stream.record_done()?;
-
-    let order = depth_first(&children);
-    // Previous frame's Euler angles of joints written as Euler angles.
-    let mut previous: Vec<Option<[f64; 3]>> = vec![None; body.joints.len()];
+    let mut writer = FrameWriter::new(&ClipHead::of(clip), out)?;
     for pose in &clip.frames {
-        let line = &mut stream.buf;
+        writer.frame(pose)?;
+    }
+    writer.finish().map(|_| ())
+}
+
+/// A BVH file written as its frames come: the hierarchy and the frame
+/// count first ([`FrameWriter::new`]), then one line per
+/// [`frame`](FrameWriter::frame), formatted into one reused buffer that
+/// goes out in large chunks. The bytes are those [`write`] makes of the
+/// same frames.
+pub struct FrameWriter<W: Write> {
+    body: Body,
+    layouts: Vec<Layout>,
+    order: Vec<JointId>,
+    /// Previous frame's Euler angles of joints written as Euler angles.
+    previous: Vec<Option<[f64; 3]>>,
+    expected: usize,
+    written: usize,
+    stream: Stream<W>,
+}
+
+impl<W: Write> FrameWriter<W> {
+    /// Writes the hierarchy and the motion header for `head.frames` frames.
+    pub fn new(head: &ClipHead<'_>, out: W) -> Result<FrameWriter<W>, ExportError> {
+        let body = head.body;
+        check_head(body, head.fps)?;
+        let layouts: Vec<Layout> = (0..body.joints.len()).map(|j| layout(body, j)).collect();
+        let children: Vec<Vec<JointId>> = (0..body.joints.len())
+            .map(|j| body.children(j).collect())
+            .collect();
+
+        let mut header = String::from("HIERARCHY\n");
+        write_joint(&mut header, body, &layouts, &children, 0, 0);
+        header.push_str("MOTION\n");
+        let _ = writeln!(header, "Frames: {}", head.frames);
+        // The shortest decimal that reads back to 1/fps exactly.
+        let _ = writeln!(header, "Frame Time: {}", 1.0 / head.fps);
+        let mut stream = Stream::new(out);
+        stream.buf.extend_from_slice(header.as_bytes());
+        stream.record_done()?;
+        Ok(FrameWriter {
+            body: body.clone(),
+            order: depth_first(&children),
+            previous: vec![None; body.joints.len()],
+            layouts,
+            expected: head.frames,
+            written: 0,
+            stream,
+        })
+    }
+
+    /// Writes the next frame's line; a pose that does not fit the body (or
+    /// is not finite), or one more than announced, is an error.
+    pub fn frame(&mut self, pose: &Pose) -> Result<(), ExportError> {
+        let i = self.written;
+        check_pose(&self.body, i, pose)?;
+        if i >= self.expected {
+            return Err(refuse(format!(
+                "frame {i} is one more than the {} announced",
+                self.expected
+            )));
+        }
+        let body = &self.body;
+        let line = &mut self.stream.buf;
         for (i, x) in pose.root_position.iter().enumerate() {
             if i > 0 {
                 line.push(b' ');
             }
             push_fixed(line, *x);
         }
-        for &j in &order {
-            let angles = match &layouts[j].direct {
+        for &j in &self.order {
+            let angles = match &self.layouts[j].direct {
                 Some(map) => map.map(|slot| slot.map_or(0.0, |(d, sign)| sign * pose.q[d])),
                 None => {
                     let r = body.local_rotation(j, &pose.q);
-                    let a = to_euler(layouts[j].order, &r, previous[j]);
-                    previous[j] = Some(a);
+                    let a = to_euler(self.layouts[j].order, &r, self.previous[j]);
+                    self.previous[j] = Some(a);
                     a
                 }
             };
@@ -84,45 +129,70 @@ pub fn write(clip: &Clip, out: impl Write) -> Result<(), ExportError> {
             }
         }
         line.push(b'\n');
-        stream.record_done()?;
+        self.written += 1;
+        self.stream.record_done()
     }
-    stream.finish()
+
+    /// Writes what is buffered and hands back the writer; fewer frames
+    /// than announced is an error.
+    pub fn finish(self) -> Result<W, ExportError> {
+        if self.written != self.expected {
+            return Err(refuse(format!(
+                "{} frames were announced, {} written",
+                self.expected, self.written
+            )));
+        }
+        self.stream.into_inner()
+    }
 }
 
-/// What BVH cannot hold, found before anything is written.
-fn check(clip: &Clip) -> Result<(), ExportError> {
-    let body = &clip.body;
-    let refuse = |message: String| ExportError::Encode {
+fn refuse(message: String) -> ExportError {
+    ExportError::Encode {
         format: "BVH",
         message,
-    };
-    if !(clip.fps.is_finite() && clip.fps > 0.0) {
+    }
+}
+
+/// What BVH cannot hold of a body and frame rate.
+fn check_head(body: &Body, fps: f64) -> Result<(), ExportError> {
+    if !(fps.is_finite() && fps > 0.0) {
         return Err(refuse(format!(
-            "the frame rate must be positive, found {}",
-            clip.fps
+            "the frame rate must be positive, found {fps}"
         )));
     }
     if body.joints.first().is_none_or(|j| j.parent.is_some()) {
         return Err(refuse("the body's first joint must be its root".into()));
     }
+    Ok(())
+}
+
+/// What BVH cannot hold of frame `i`.
+fn check_pose(body: &Body, i: usize, pose: &Pose) -> Result<(), ExportError> {
+    if pose.q.len() != body.dofs.len() {
+        return Err(refuse(format!(
+            "frame {i} has {} DOF values, the body has {}",
+            pose.q.len(),
+            body.dofs.len()
+        )));
+    }
+    if !pose
+        .q
+        .iter()
+        .chain(pose.root_position.iter())
+        .all(|v| v.is_finite())
+    {
+        return Err(refuse(format!(
+            "frame {i} holds a value that is not a finite number"
+        )));
+    }
+    Ok(())
+}
+
+/// What BVH cannot hold, found before anything is written.
+fn check(clip: &Clip) -> Result<(), ExportError> {
+    check_head(&clip.body, clip.fps)?;
     for (i, pose) in clip.frames.iter().enumerate() {
-        if pose.q.len() != body.dofs.len() {
-            return Err(refuse(format!(
-                "frame {i} has {} DOF values, the body has {}",
-                pose.q.len(),
-                body.dofs.len()
-            )));
-        }
-        if !pose
-            .q
-            .iter()
-            .chain(pose.root_position.iter())
-            .all(|v| v.is_finite())
-        {
-            return Err(refuse(format!(
-                "frame {i} holds a value that is not a finite number"
-            )));
-        }
+        check_pose(&clip.body, i, pose)?;
     }
     Ok(())
 }

@@ -6,6 +6,7 @@
 //! times in seconds). Metres, +Y up, the figure faces +Z.
 
 pub mod builder;
+mod frames;
 pub mod mannequin;
 pub mod notes;
 pub mod shapes;
@@ -13,13 +14,15 @@ pub mod skin;
 
 use std::collections::BTreeMap;
 
-use gestus_clip::Clip;
+use gestus_body::{Body, Pose};
+use gestus_clip::{Clip, ClipHead};
 use gltf_json as json;
 use json::validation::Checked::Valid;
 use nalgebra::UnitQuaternion;
 
 use crate::error::ExportError;
 use builder::Builder;
+pub use frames::FrameWriter;
 use mannequin::Material;
 
 fn encode_error(message: impl Into<String>) -> ExportError {
@@ -40,19 +43,24 @@ pub fn encode_with_extras(
     clip: &Clip,
     extras: Option<serde_json::Value>,
 ) -> Result<Vec<u8>, ExportError> {
-    let body = &clip.body;
-    if body.joints.first().is_none_or(|j| j.parent.is_some()) {
-        return Err(encode_error("the body's first joint must be its root"));
+    let mut writer = FrameWriter::new(&ClipHead::of(clip), Vec::new())?;
+    for f in &clip.frames {
+        writer.frame(f)?;
     }
-    for (i, f) in clip.frames.iter().enumerate() {
-        if f.q.len() != body.dofs.len() {
-            return Err(encode_error(format!(
-                "frame {i} has {} DOF values, the body has {}",
-                f.q.len(),
-                body.dofs.len()
-            )));
-        }
-    }
+    let mut out = Vec::new();
+    writer.finish(extras, &mut out)?;
+    Ok(out)
+}
+
+/// The document of a clip of `frames` frames whose first is `first`: the
+/// mesh, skin and nodes in memory, the animation's accessors reserved
+/// (in the order [`frames::channel_offsets`] lays them out).
+fn document(
+    body: &Body,
+    first: Option<&Pose>,
+    fps: f64,
+    frames: usize,
+) -> Result<Builder, ExportError> {
     let mut b = Builder::new();
     b.root.asset = json::Asset {
         copyright: None,
@@ -93,15 +101,10 @@ pub fn encode_with_extras(
                 .collect()
         })
         .collect();
-    let rest_root = clip
-        .frames
-        .first()
-        .map_or(body.joints[0].offset, |f| f.root_position);
+    let rest_root = first.map_or(body.joints[0].offset, |f| f.root_position);
     for (j, joint) in body.joints.iter().enumerate() {
         let t = if j == 0 { rest_root } else { joint.offset };
-        let first_rotation = clip
-            .frames
-            .first()
+        let first_rotation = first
             .map(|f| body.local_rotation(j, &f.q))
             .filter(|_| !joint.dofs.is_empty());
         b.root.push(json::Node {
@@ -143,11 +146,10 @@ pub fn encode_with_extras(
     });
     b.root.scene = Some(scene);
 
-    if !clip.frames.is_empty() {
-        add_animation(&mut b, clip)?;
+    if frames > 0 {
+        add_animation(&mut b, body, fps, frames);
     }
-
-    b.finish(extras).map_err(encode_error)
+    Ok(b)
 }
 
 /// The skinned body as one mesh, a primitive per material.
@@ -211,71 +213,48 @@ fn quat32(q: &UnitQuaternion<f64>) -> [f32; 4] {
     [v.x / len, v.y / len, v.z / len, v.w / len]
 }
 
-fn add_animation(b: &mut Builder, clip: &Clip) -> Result<(), ExportError> {
-    let body = &clip.body;
-    let times: Vec<f32> = (0..clip.frames.len())
-        .map(|i| clip.time(i) as f32)
-        .collect();
-    if times.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(encode_error(
-            "key times are not strictly increasing in single precision (clip too long for its frame rate)",
-        ));
-    }
-    let input = b.accessor(&times, json::accessor::Type::Scalar, None, true);
+/// The animation: a sampler and channel per animated node, their keys
+/// reserved in the chunk (times, the root's translations, then every
+/// joint with DOFs in joint order: [`frames::channel_offsets`]).
+fn add_animation(b: &mut Builder, body: &Body, fps: f64, frames: usize) {
+    let last = frames::key_time(frames - 1, fps) as f64;
+    let (input, _) = b.reserved_accessor::<f32>(
+        frames,
+        json::accessor::Type::Scalar,
+        Some((vec![frames::key_time(0, fps) as f64], vec![last])),
+    );
     let mut channels = Vec::new();
     let mut samplers = Vec::new();
-    let mut add = |b: &mut Builder,
-                   node: usize,
-                   path: json::animation::Property,
-                   output: json::Index<json::Accessor>| {
-        let sampler = json::Index::new(samplers.len() as u32);
-        samplers.push(json::animation::Sampler {
-            extensions: Default::default(),
-            extras: Default::default(),
-            input,
-            interpolation: Valid(json::animation::Interpolation::Linear),
-            output,
-        });
-        channels.push(json::animation::Channel {
-            sampler,
-            target: json::animation::Target {
+    let mut add =
+        |node: usize, path: json::animation::Property, output: json::Index<json::Accessor>| {
+            let sampler = json::Index::new(samplers.len() as u32);
+            samplers.push(json::animation::Sampler {
                 extensions: Default::default(),
                 extras: Default::default(),
-                node: json::Index::new(node as u32),
-                path: Valid(path),
-            },
-            extensions: Default::default(),
-            extras: Default::default(),
-        });
-        let _ = b;
-    };
-    let root_track: Vec<f32> = clip
-        .frames
-        .iter()
-        .flat_map(|f| f.root_position.map(|x| x as f32).data.0[0])
-        .collect();
-    let out = b.accessor(&root_track, json::accessor::Type::Vec3, None, false);
-    add(b, 0, json::animation::Property::Translation, out);
+                input,
+                interpolation: Valid(json::animation::Interpolation::Linear),
+                output,
+            });
+            channels.push(json::animation::Channel {
+                sampler,
+                target: json::animation::Target {
+                    extensions: Default::default(),
+                    extras: Default::default(),
+                    node: json::Index::new(node as u32),
+                    path: Valid(path),
+                },
+                extensions: Default::default(),
+                extras: Default::default(),
+            });
+        };
+    let (out, _) = b.reserved_accessor::<f32>(frames, json::accessor::Type::Vec3, None);
+    add(0, json::animation::Property::Translation, out);
     for (j, joint) in body.joints.iter().enumerate() {
         if joint.dofs.is_empty() {
             continue;
         }
-        let mut track = Vec::with_capacity(4 * clip.frames.len());
-        let mut previous: Option<UnitQuaternion<f64>> = None;
-        for f in &clip.frames {
-            let mut q = body.local_rotation(j, &f.q);
-            // Keep neighbouring keys in one hemisphere, so interpolation
-            // takes the short way.
-            if let Some(p) = previous {
-                if p.coords.dot(&q.coords) < 0.0 {
-                    q = UnitQuaternion::new_unchecked(-q.into_inner());
-                }
-            }
-            previous = Some(q);
-            track.extend_from_slice(&quat32(&q));
-        }
-        let out = b.accessor(&track, json::accessor::Type::Vec4, None, false);
-        add(b, j, json::animation::Property::Rotation, out);
+        let (out, _) = b.reserved_accessor::<f32>(frames, json::accessor::Type::Vec4, None);
+        add(j, json::animation::Property::Rotation, out);
     }
     b.root.push(json::Animation {
         extensions: Default::default(),
@@ -284,5 +263,4 @@ fn add_animation(b: &mut Builder, clip: &Clip) -> Result<(), ExportError> {
         name: Some("gestus".into()),
         samplers,
     });
-    Ok(())
 }

@@ -3,7 +3,7 @@
 //! realizer: the warnings, the words and sync points of the speech (from
 //! the clip's speech track), and the gesture strokes.
 
-use gestus_clip::Clip;
+use gestus_clip::{Clip, SpeechTrack};
 use serde_json::{json, Value};
 
 /// One warning as the viewer lists it.
@@ -36,6 +36,12 @@ impl ViewerNotes {
     /// `{"warnings": [...], "strokes": [...], "words": [...], "syncs": [...]}`
     /// (what goes under `extras.gestus`).
     pub fn to_json(&self, clip: &Clip) -> Value {
+        self.to_json_with(clip.speech.as_ref())
+    }
+
+    /// [`ViewerNotes::to_json`] for a clip with this speech track, for a
+    /// clip written as it was rendered (never whole in memory).
+    pub fn to_json_with(&self, speech: Option<&SpeechTrack>) -> Value {
         let warnings: Vec<Value> = self
             .warnings
             .iter()
@@ -48,7 +54,7 @@ impl ViewerNotes {
             .collect();
         let mut words = Vec::new();
         let mut syncs = Vec::new();
-        for speech in clip.speech.iter().flat_map(|t| &t.speeches) {
+        for speech in speech.iter().flat_map(|t| &t.speeches) {
             for w in &speech.words {
                 words.push(json!({"text": w.text, "start": w.start, "end": w.end}));
             }

@@ -15,13 +15,14 @@ mod speech;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use gestus_body::{Body, Proportions};
-use gestus_clip::Clip;
+use gestus_body::{Body, JointFrames, Pose, Proportions};
+use gestus_clip::{Clip, ClipHead};
 use nalgebra::Vector3;
 
 use crate::error::{ExportError, Source};
 use crate::number::{push_fixed, push_shortest};
-use crate::stream::Stream;
+use crate::spill::Spill;
+use crate::stream::{write_error, Stream};
 use parse::{Kind, Value};
 
 /// The value of the document's `format` member.
@@ -64,48 +65,61 @@ fn string(out: &mut String, s: &str) {
     out.push_str(&text);
 }
 
-fn check_finite(clip: &Clip) -> Result<(), ExportError> {
-    let bad = |what: String| ExportError::Encode {
+fn not_finite(what: String) -> ExportError {
+    ExportError::Encode {
         format: "JSON",
         message: format!("{what} is not a finite number"),
-    };
-    if !(clip.fps.is_finite() && clip.fps > 0.0) {
-        return Err(bad(format!("the frame rate {}", clip.fps)));
     }
-    for j in &clip.body.joints {
+}
+
+/// The frame rate, the body's numbers and the speech track can be written.
+fn check_head(head: &ClipHead<'_>) -> Result<(), ExportError> {
+    if !(head.fps.is_finite() && head.fps > 0.0) {
+        return Err(not_finite(format!("the frame rate {}", head.fps)));
+    }
+    for j in &head.body.joints {
         if !j
             .offset
             .iter()
             .chain(j.end_site.iter().flatten())
             .all(|v| v.is_finite())
         {
-            return Err(bad(format!("the offset of joint `{}`", j.name)));
+            return Err(not_finite(format!("the offset of joint `{}`", j.name)));
         }
     }
-    for d in &clip.body.dofs {
+    for d in &head.body.dofs {
         if ![d.min, d.max, d.rest].iter().all(|v| v.is_finite()) {
-            return Err(bad(format!("a limit of DOF `{}`", d.name)));
+            return Err(not_finite(format!("a limit of DOF `{}`", d.name)));
         }
     }
-    for (i, f) in clip.frames.iter().enumerate() {
-        if f.q.len() != clip.body.dofs.len() {
-            return Err(ExportError::Encode {
-                format: "JSON",
-                message: format!(
-                    "frame {i} has {} DOF values, the body has {}",
-                    f.q.len(),
-                    clip.body.dofs.len()
-                ),
-            });
-        }
-        if !f
-            .q
-            .iter()
-            .chain(f.root_position.iter())
-            .all(|v| v.is_finite())
-        {
-            return Err(bad(format!("a value of frame {i}")));
-        }
+    if let Some(track) = head.speech {
+        track.check().map_err(|message| ExportError::Encode {
+            format: "JSON",
+            message,
+        })?;
+    }
+    Ok(())
+}
+
+/// Frame `i` fits the body and is finite.
+fn check_frame(body: &Body, i: usize, f: &Pose) -> Result<(), ExportError> {
+    if f.q.len() != body.dofs.len() {
+        return Err(ExportError::Encode {
+            format: "JSON",
+            message: format!(
+                "frame {i} has {} DOF values, the body has {}",
+                f.q.len(),
+                body.dofs.len()
+            ),
+        });
+    }
+    if !f
+        .q
+        .iter()
+        .chain(f.root_position.iter())
+        .all(|v| v.is_finite())
+    {
+        return Err(not_finite(format!("a value of frame {i}")));
     }
     Ok(())
 }
@@ -122,47 +136,154 @@ pub fn encode(clip: &Clip) -> Result<Vec<u8>, ExportError> {
 /// `out`: the skeleton first, then one line per frame formatted into one
 /// reused buffer. The clip is checked before the first byte is written.
 pub fn write(clip: &Clip, out: impl std::io::Write) -> Result<(), ExportError> {
-    check_finite(clip)?;
-    if let Some(track) = &clip.speech {
-        track.check().map_err(|message| ExportError::Encode {
-            format: "JSON",
-            message,
-        })?;
+    let head = ClipHead::of(clip);
+    check_head(&head)?;
+    for (i, f) in clip.frames.iter().enumerate() {
+        check_frame(&clip.body, i, f)?;
     }
-    let body = &clip.body;
-    let mut o = String::new();
-    o.push_str("{\n");
-    let _ = writeln!(o, "  \"format\": \"{FORMAT_NAME}\",");
-    let _ = writeln!(o, "  \"version\": {FORMAT_VERSION},");
-    o.push_str("  \"units\": {\"length\": \"m\", \"angle\": \"rad\", \"time\": \"s\"},\n");
-    o.push_str("  \"fps\": ");
-    num(&mut o, clip.fps);
-    o.push_str(",\n");
-    let _ = writeln!(o, "  \"frame_count\": {},", clip.frames.len());
-    let proportions =
-        serde_json::to_string(&body.proportions).map_err(|e| ExportError::Encode {
-            format: "JSON",
-            message: e.to_string(),
-        })?;
-    let _ = writeln!(o, "  \"proportions\": {proportions},");
-    if let Some(track) = &clip.speech {
-        speech::write(&mut o, track);
+    let mut writer = FrameWriter::new(&head, out, Vec::new())?;
+    for f in &clip.frames {
+        writer.frame(f)?;
+    }
+    writer.finish().map(|_| ())
+}
+
+/// A gestus JSON document written as its frames come: the skeleton first
+/// ([`FrameWriter::new`]), then each [`frame`](FrameWriter::frame)'s line;
+/// the frame's world positions, which the document lists after all frames,
+/// go to `world` (a [`Spill`]: a temporary file, or memory) and are
+/// appended by [`finish`](FrameWriter::finish). The bytes are those
+/// [`write`] makes of the same frames.
+pub struct FrameWriter<W: std::io::Write, S: Spill> {
+    body: Body,
+    expected: usize,
+    written: usize,
+    stream: Stream<W>,
+    world: Stream<S>,
+    joints: JointFrames,
+}
+
+impl<W: std::io::Write, S: Spill> FrameWriter<W, S> {
+    /// Writes everything before the first frame: format, frame rate and
+    /// count, proportions, speech, joints and DOFs.
+    pub fn new(head: &ClipHead<'_>, out: W, world: S) -> Result<FrameWriter<W, S>, ExportError> {
+        check_head(head)?;
+        let body = head.body;
+        let mut o = String::new();
+        o.push_str("{\n");
+        let _ = writeln!(o, "  \"format\": \"{FORMAT_NAME}\",");
+        let _ = writeln!(o, "  \"version\": {FORMAT_VERSION},");
+        o.push_str("  \"units\": {\"length\": \"m\", \"angle\": \"rad\", \"time\": \"s\"},\n");
+        o.push_str("  \"fps\": ");
+        num(&mut o, head.fps);
+        o.push_str(",\n");
+        let _ = writeln!(o, "  \"frame_count\": {},", head.frames);
+        let proportions =
+            serde_json::to_string(&body.proportions).map_err(|e| ExportError::Encode {
+                format: "JSON",
+                message: e.to_string(),
+            })?;
+        let _ = writeln!(o, "  \"proportions\": {proportions},");
+        if let Some(track) = head.speech {
+            speech::write(&mut o, track);
+        }
+        write_skeleton(&mut o, body);
+        o.push_str("  \"frames\": [\n");
+        let mut stream = Stream::new(out);
+        stream.buf.extend_from_slice(o.as_bytes());
+        stream.record_done()?;
+        Ok(FrameWriter {
+            body: body.clone(),
+            expected: head.frames,
+            written: 0,
+            stream,
+            world: Stream::new(world),
+            joints: body.forward(&body.zero_pose()),
+        })
     }
 
+    /// Writes the next frame (its world positions to the spill); a pose
+    /// that does not fit the body, or one more than announced, is an error.
+    pub fn frame(&mut self, f: &Pose) -> Result<(), ExportError> {
+        let i = self.written;
+        check_frame(&self.body, i, f)?;
+        if i >= self.expected {
+            return Err(ExportError::Encode {
+                format: "JSON",
+                message: format!("frame {i} is one more than the {} announced", self.expected),
+            });
+        }
+        let last = i + 1 == self.expected;
+        let line = &mut self.stream.buf;
+        line.extend_from_slice(b"    {\"root_position\": ");
+        vec3_bytes(line, &f.root_position, push_shortest);
+        line.extend_from_slice(b", \"q\": [");
+        for (k, v) in f.q.iter().enumerate() {
+            if k > 0 {
+                line.extend_from_slice(b", ");
+            }
+            push_shortest(line, *v);
+        }
+        line.extend_from_slice(if last { b"]}\n" } else { b"]},\n" });
+        self.stream.record_done()?;
+
+        self.body.forward_into(f, &mut self.joints);
+        let line = &mut self.world.buf;
+        line.extend_from_slice(b"    [");
+        for (k, p) in self.joints.position.iter().enumerate() {
+            if k > 0 {
+                line.extend_from_slice(b", ");
+            }
+            // Derived data, to 10⁻⁸ m: the short fixed form (the frames
+            // above carry the exact values).
+            vec3_bytes(line, p, push_fixed);
+        }
+        line.extend_from_slice(if last { b"]\n" } else { b"],\n" });
+        self.world.record_done()?;
+        self.written += 1;
+        Ok(())
+    }
+
+    /// Appends the world positions, closes the document and hands back the
+    /// writer; fewer frames than announced is an error.
+    pub fn finish(mut self) -> Result<W, ExportError> {
+        if self.written != self.expected {
+            return Err(ExportError::Encode {
+                format: "JSON",
+                message: format!(
+                    "{} frames were announced, {} written",
+                    self.expected, self.written
+                ),
+            });
+        }
+        let mut world = self.world.into_inner()?;
+        self.stream
+            .buf
+            .extend_from_slice(b"  ],\n  \"world_positions\": [\n");
+        let mut out = self.stream.into_inner()?;
+        world.append_to(&mut out).map_err(write_error)?;
+        let mut tail = Stream::new(out);
+        tail.buf.extend_from_slice(b"  ]\n}\n");
+        tail.into_inner()
+    }
+}
+
+/// The `joints` and `dofs` members.
+fn write_skeleton(o: &mut String, body: &Body) {
     o.push_str("  \"joints\": [\n");
     for (i, j) in body.joints.iter().enumerate() {
         o.push_str("    {\"name\": ");
-        string(&mut o, &j.name);
+        string(o, &j.name);
         o.push_str(", \"parent\": ");
         match j.parent {
-            Some(p) => string(&mut o, &body.joints[p].name),
+            Some(p) => string(o, &body.joints[p].name),
             None => o.push_str("null"),
         }
         o.push_str(", \"offset\": ");
-        vec3(&mut o, &j.offset);
+        vec3(o, &j.offset);
         o.push_str(", \"end_site\": ");
         match &j.end_site {
-            Some(e) => vec3(&mut o, e),
+            Some(e) => vec3(o, e),
             None => o.push_str("null"),
         }
         o.push_str(", \"dofs\": [");
@@ -170,7 +291,7 @@ pub fn write(clip: &Clip, out: impl std::io::Write) -> Result<(), ExportError> {
             if k > 0 {
                 o.push_str(", ");
             }
-            string(&mut o, &body.dofs[d].name);
+            string(o, &body.dofs[d].name);
         }
         o.push_str("]}");
         o.push_str(if i + 1 < body.joints.len() {
@@ -184,63 +305,21 @@ pub fn write(clip: &Clip, out: impl std::io::Write) -> Result<(), ExportError> {
     o.push_str("  \"dofs\": [\n");
     for (i, d) in body.dofs.iter().enumerate() {
         o.push_str("    {\"name\": ");
-        string(&mut o, &d.name);
+        string(o, &d.name);
         o.push_str(", \"joint\": ");
-        string(&mut o, &body.joints[d.joint].name);
+        string(o, &body.joints[d.joint].name);
         o.push_str(", \"axis\": ");
-        vec3(&mut o, &d.axis);
+        vec3(o, &d.axis);
         for (key, v) in [("min", d.min), ("max", d.max), ("rest", d.rest)] {
             let _ = write!(o, ", \"{key}\": ");
-            num(&mut o, v);
+            num(o, v);
         }
         o.push_str(", \"anatomical\": ");
-        string(&mut o, &d.anatomical);
+        string(o, &d.anatomical);
         o.push('}');
         o.push_str(if i + 1 < body.dofs.len() { ",\n" } else { "\n" });
     }
     o.push_str("  ],\n");
-
-    o.push_str("  \"frames\": [\n");
-    let mut stream = Stream::new(out);
-    stream.buf.extend_from_slice(o.as_bytes());
-    stream.record_done()?;
-
-    let last = clip.frames.len().saturating_sub(1);
-    for (i, f) in clip.frames.iter().enumerate() {
-        let line = &mut stream.buf;
-        line.extend_from_slice(b"    {\"root_position\": ");
-        vec3_bytes(line, &f.root_position, push_shortest);
-        line.extend_from_slice(b", \"q\": [");
-        for (k, v) in f.q.iter().enumerate() {
-            if k > 0 {
-                line.extend_from_slice(b", ");
-            }
-            push_shortest(line, *v);
-        }
-        line.extend_from_slice(if i < last { b"]},\n" } else { b"]}\n" });
-        stream.record_done()?;
-    }
-    stream
-        .buf
-        .extend_from_slice(b"  ],\n  \"world_positions\": [\n");
-    let mut frames = body.forward(&body.zero_pose());
-    for (i, f) in clip.frames.iter().enumerate() {
-        body.forward_into(f, &mut frames);
-        let line = &mut stream.buf;
-        line.extend_from_slice(b"    [");
-        for (k, p) in frames.position.iter().enumerate() {
-            if k > 0 {
-                line.extend_from_slice(b", ");
-            }
-            // Derived data, to 10⁻⁸ m: the short fixed form (the frames
-            // above carry the exact values).
-            vec3_bytes(line, p, push_fixed);
-        }
-        line.extend_from_slice(if i < last { b"],\n" } else { b"]\n" });
-        stream.record_done()?;
-    }
-    stream.buf.extend_from_slice(b"  ]\n}\n");
-    stream.finish()
 }
 
 /// Reads a gestus JSON document; `path` names the file in errors.
