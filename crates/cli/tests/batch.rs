@@ -3,15 +3,7 @@
 
 mod common;
 
-use std::path::Path;
-
-use common::{gestus, scratch_dir};
-
-fn example(name: &str) -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-}
+use common::{example, gestus, scratch_dir};
 
 #[test]
 fn batch_realizes_every_good_file_reports_the_bad_one_and_exits_2() {

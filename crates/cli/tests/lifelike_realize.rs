@@ -12,26 +12,14 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use common::{gestus, scratch_dir};
+use common::{examples, gestus, scratch_dir};
 use serde_json::Value;
 
 const FPS: f64 = 120.0;
 /// Fastest joint speed a frame-to-frame change may imply, rad/s.
 const MAX_JOINT_SPEED: f64 = 10.0;
-
-fn examples() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "xml"))
-        .collect();
-    files.sort();
-    assert!(files.len() >= 5, "examples: {files:?}");
-    files
-}
 
 fn realize(example: &Path, clip: &Path) {
     let out = gestus()

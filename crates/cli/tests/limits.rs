@@ -3,20 +3,14 @@
 
 mod common;
 
-use common::{gestus, scratch_dir};
+use common::{gestus, scratch_dir, write_input};
 
 const HEADER: &str = "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"b\">\n";
-
-fn write(dir: &std::path::Path, name: &str, text: &str) -> std::path::PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
-}
 
 #[test]
 fn a_timeline_past_the_cap_is_refused_at_the_behaviour() {
     let dir = scratch_dir("limits-timeline");
-    let input = write(
+    let input = write_input(
         &dir,
         "nod.xml",
         &format!("{HEADER}<head id=\"n\" lexeme=\"NOD\" end=\"65536\"/>\n</bml>\n"),
@@ -76,7 +70,7 @@ fn too_many_behaviours_or_frames_are_refused() {
     let beats: String = (0..10_001)
         .map(|i| format!("<gesture id=\"g{i}\" lexeme=\"BEAT\"/>\n"))
         .collect();
-    let input = write(&dir, "beats.xml", &format!("{HEADER}{beats}</bml>\n"));
+    let input = write_input(&dir, "beats.xml", &format!("{HEADER}{beats}</bml>\n"));
     let run = gestus()
         .args(["realize", "--speech", "estimator", "--feedback", "-"])
         .arg(&input)
@@ -94,7 +88,7 @@ fn too_many_behaviours_or_frames_are_refused() {
     assert!(run.stdout.is_empty());
     // A short nod at a frame rate that would make more frames than a
     // 600 s timeline has at 240 fps.
-    let nod = write(
+    let nod = write_input(
         &dir,
         "nod.xml",
         &format!("{HEADER}<head id=\"n\" lexeme=\"NOD\"/>\n</bml>\n"),

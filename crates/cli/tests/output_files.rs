@@ -4,15 +4,9 @@
 
 mod common;
 
-use common::{gestus, scratch_dir};
+use common::{example, gestus, scratch_dir};
 
-use std::path::{Path, PathBuf};
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-}
+use std::path::Path;
 
 #[test]
 fn one_file_named_twice_is_refused_and_nothing_is_written() {

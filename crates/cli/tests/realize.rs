@@ -2,15 +2,7 @@
 
 mod common;
 
-use common::{gestus, scratch_dir};
-
-use std::path::{Path, PathBuf};
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-}
+use common::{example, gestus, scratch_dir};
 
 #[test]
 fn every_example_realizes_without_warnings_and_its_feedback_reads_back() {

@@ -7,9 +7,8 @@
 
 mod common;
 
-use common::scratch_dir;
+use common::{scratch_dir, write_input};
 
-use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
@@ -68,12 +67,6 @@ const BEAT_ON_A_WORD: &str = r#"<bml xmlns="http://www.bml-initiative.org/bml/bm
   <gesture id="g1" lexeme="beat" stroke="s1:tm1"/>
 </bml>
 "#;
-
-fn write_input(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
-}
 
 fn attr(node: roxmltree::Node, name: &str) -> f64 {
     node.attribute(name).unwrap().parse().unwrap()
