@@ -26,5 +26,9 @@ for model in short.vrm tall.glb; do
     cargo run --quiet -p gestus -- realize examples/point_while_speaking.xml --speech estimator \
         --avatar "$out/$model" -o "$out/point-$model.glb"
 done
+# The gestus figure as `realize` streams it (channels gathered as the
+# frames are rendered), with the viewer's notes in its extras.
+cargo run --quiet -p gestus -- realize examples/point_while_speaking.xml --speech estimator \
+    -o "$out/point.glb"
 node tools/validate_gltf.mjs "$out/sample.glb" "$out/wave.glb" "$out/wave.vrma" \
-    "$out/point-short.vrm.glb" "$out/point-tall.glb.glb"
+    "$out/point-short.vrm.glb" "$out/point-tall.glb.glb" "$out/point.glb"
