@@ -24,6 +24,7 @@ mod arm_plan;
 mod locations;
 mod preparation;
 mod programs;
+mod reach;
 mod settings;
 mod strokes;
 

@@ -57,6 +57,8 @@ fn two_handed_corpus_gestures_keep_one_timing() {
     let body = Body::default();
     let speech = Estimator::default();
     let mut checked = 0;
+    // Largest lags (s) of the clips with a goal out of reach, summed.
+    let (mut lag_as_written, mut lag_into_reach) = (0.0, 0.0);
     let mut failures = Vec::new();
     for path in &files {
         let text = std::fs::read_to_string(path).unwrap();
@@ -130,6 +132,30 @@ fn two_handed_corpus_gestures_keep_one_timing() {
                 }
             );
             if !out_of_reach.is_empty() {
+                // With the goals beyond reach moved onto it
+                // (`MotorPlanSettings::goals_into_reach`) the arms keep the
+                // plan's timing there: measured, and closer in time over all
+                // such clips (not on each: 12 is a frame further apart at 60 fps).
+                let settings = gestus_motor::MotorPlanSettings {
+                    goals_into_reach: true,
+                    ..Default::default()
+                };
+                let (queue, _) = gestus_motor::plan_programs(plan, &body, &settings).unwrap();
+                let (clip, _) = queue.render(fps, plan.end_time()).unwrap();
+                let into_reach = bimanual_timing(
+                    &clip.joint_track(joint("l_wrist")),
+                    &clip.joint_track(joint("r_wrist")),
+                    fps,
+                    &lateral,
+                    &SegmentOptions::default(),
+                )
+                .unwrap();
+                println!(
+                    "{name} {fps} fps, goals moved into reach: largest lag {:.2} frames",
+                    into_reach.max_lag_frames
+                );
+                lag_as_written += report.max_lag_frames / fps;
+                lag_into_reach += into_reach.max_lag_frames / fps;
                 continue;
             }
             checked += 1;
@@ -154,6 +180,14 @@ fn two_handed_corpus_gestures_keep_one_timing() {
             }
         }
     }
+    println!(
+        "out-of-reach clips, largest lags summed: {lag_as_written:.3} s as written, \
+         {lag_into_reach:.3} s with the goals moved into reach"
+    );
+    assert!(
+        lag_into_reach <= 0.5 * lag_as_written,
+        "goals moved into reach: {lag_into_reach:.3} s of lag against {lag_as_written:.3} s"
+    );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     if !files.is_empty() {
         assert!(

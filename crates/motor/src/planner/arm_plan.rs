@@ -9,6 +9,7 @@ use nalgebra::Vector3;
 use super::body_side;
 use super::locations::{arm_locations, pointing_location, static_location_at, Location};
 use super::preparation::preparation_window;
+use super::reach::into_reach;
 use super::settings::MotorPlanSettings;
 use super::strokes::{movement_strokes, stroke_profile};
 use crate::bimanual::ArmTiming;
@@ -100,7 +101,28 @@ pub(super) fn plan_arm(
     let mut constraints: Vec<&TimedConstraint> = g.constraints_for(side).collect();
     constraints.sort_by(|a, b| a.window.start.total_cmp(&b.window.start));
 
-    let locations = arm_locations(&constraints, shoulder, upper + fore, s);
+    let mut locations = arm_locations(&constraints, shoulder, upper + fore, s);
+    if s.goals_into_reach {
+        let moved = into_reach(&mut locations, shoulder, upper + fore);
+        if moved > 0.0 {
+            warnings.push(MotorWarning {
+                kind: WarningKind::Clamped,
+                behaviour: id.clone(),
+                time: locations.first().map_or(g.sync.start, |l| l.start()),
+                message: format!(
+                    "{} wrist goal out of reach of the arm by up to {:.0} mm: the points \
+                     beyond it are moved toward the shoulder onto its reach, and the hand \
+                     keeps the plan's timing there",
+                    match side {
+                        Side::Left => "left",
+                        Side::Right => "right",
+                    },
+                    moved * 1000.0
+                ),
+                distance: moved,
+            });
+        }
+    }
     let location_at = |t: f64| -> Option<Vector3<f64>> { static_location_at(&locations, t) };
 
     // Orientation keys, merged when they share a reach time.

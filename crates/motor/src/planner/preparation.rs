@@ -7,6 +7,7 @@ use nalgebra::Vector3;
 
 use super::body_side;
 use super::locations::{arm_locations, Location};
+use super::reach::into_reach;
 use super::settings::MotorPlanSettings;
 use crate::queue::AnimationQueue;
 
@@ -34,7 +35,10 @@ pub(super) fn preparation_start(
     let (upper, fore) = model.segment_lengths();
     let mut constraints: Vec<&TimedConstraint> = g.constraints_for(side).collect();
     constraints.sort_by(|a, b| a.window.start.total_cmp(&b.window.start));
-    let locations = arm_locations(&constraints, shoulder, upper + fore, s);
+    let mut locations = arm_locations(&constraints, shoulder, upper + fore, s);
+    if s.goals_into_reach {
+        into_reach(&mut locations, shoulder, upper + fore);
+    }
     preparation_window(
         locations.first(),
         Some(rest_state.wrist),

@@ -20,6 +20,10 @@ pub struct MotorPlanSettings {
     pub pointing_reach: f64,
     /// Transition into the first key of a keyframed DOF, seconds.
     pub keyframe_lead_in: f64,
+    /// Move wrist goals beyond the arm's reach onto it before forming the
+    /// paths (`planner::reach`), with a warning; off, the arm tracks them
+    /// as written and stops where the body does.
+    pub goals_into_reach: bool,
 }
 
 impl Default for MotorPlanSettings {
@@ -32,6 +36,7 @@ impl Default for MotorPlanSettings {
             min_move: 0.1,
             pointing_reach: 0.8,
             keyframe_lead_in: 0.3,
+            goals_into_reach: false,
         }
     }
 }
