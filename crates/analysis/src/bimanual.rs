@@ -17,6 +17,7 @@
 //! near 0; a two-handed gesture whose hands do different things does not,
 //! which is why the mirror error has no band: the timing has (one frame).
 
+use gestus_body::{Body, Pose};
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -119,6 +120,32 @@ pub fn bimanual_timing(
         status,
         band: "both arms' phase onsets and ends within 1 frame",
     })
+}
+
+/// [`bimanual_timing`] of a body's poses: the wrists' centres
+/// (`l_wrist`, `r_wrist`) at every pose, mirrored in the plane between the
+/// shoulders (`l_shoulder`, `r_shoulder`) at rest.
+pub fn bimanual_timing_of_poses(
+    body: &Body,
+    poses: &[Pose],
+    fps: f64,
+    options: &SegmentOptions,
+) -> Result<BimanualReport, AnalysisError> {
+    let joint = |name: &'static str| body.joint_id(name).ok_or(AnalysisError::NoJoint(name));
+    let (l, r) = (joint("l_wrist")?, joint("r_wrist")?);
+    let rest = body.forward(&body.rest_pose());
+    let lateral = rest.position[joint("l_shoulder")?] - rest.position[joint("r_shoulder")?];
+    let (mut left, mut right) = (
+        Vec::with_capacity(poses.len()),
+        Vec::with_capacity(poses.len()),
+    );
+    let mut frames = body.forward(&body.zero_pose());
+    for pose in poses {
+        body.forward_into(pose, &mut frames);
+        left.push(frames.position[l]);
+        right.push(frames.position[r]);
+    }
+    bimanual_timing(&left, &right, fps, &lateral, options)
 }
 
 /// The first and last frame at which a wrist moves faster than 5 % of its

@@ -21,6 +21,8 @@ pub enum AnalysisError {
     UnequalTracks { left: usize, right: usize },
     #[error("the body's left-right axis is zero or not finite")]
     NoLateralAxis,
+    #[error("the body has no joint {0}")]
+    NoJoint(&'static str),
 }
 
 pub(crate) fn check_track(

@@ -18,7 +18,9 @@ pub mod segment;
 pub mod smoothness;
 pub mod timing_truth;
 
-pub use bimanual::{bimanual_timing, BimanualReport, PhasePair, MAX_PHASE_LAG_FRAMES};
+pub use bimanual::{
+    bimanual_timing, bimanual_timing_of_poses, BimanualReport, PhasePair, MAX_PHASE_LAG_FRAMES,
+};
 pub use body::{analyze_body, format_body_report, BodyReport};
 pub use checks::{
     analyze_stroke, corner_frames, isochrony, planarity, power_law_fit, Check, CheckOptions,

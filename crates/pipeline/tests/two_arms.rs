@@ -12,7 +12,7 @@
 
 use std::path::Path;
 
-use gestus_analysis::{bimanual_timing, SegmentOptions, Status};
+use gestus_analysis::{bimanual_timing_of_poses, SegmentOptions, Status};
 use gestus_body::Body;
 use gestus_motor::WarningKind;
 use gestus_pipeline::{Pipeline, Utterance};
@@ -109,17 +109,9 @@ fn two_handed_corpus_gestures_keep_one_timing() {
                 matches!(g.limbs, Limbs::Both { symmetry: Some(s), .. }
                     if s.left_right && !s.top_bottom && !s.front_back)
             });
-            let joint = |n: &str| clip.body.joint_id(n).unwrap();
-            let rest = clip.body.forward(&clip.body.rest_pose());
-            let lateral = rest.position[joint("l_shoulder")] - rest.position[joint("r_shoulder")];
-            let report = bimanual_timing(
-                &clip.joint_track(joint("l_wrist")),
-                &clip.joint_track(joint("r_wrist")),
-                fps,
-                &lateral,
-                &SegmentOptions::default(),
-            )
-            .unwrap();
+            let report =
+                bimanual_timing_of_poses(&clip.body, &clip.frames, fps, &SegmentOptions::default())
+                    .unwrap();
             println!(
                 "{name} {fps} fps: {} phases together, largest lag {:.2} frames, mirror error up to {:.1} mm{}",
                 report.pairs.len(),
@@ -142,11 +134,10 @@ fn two_handed_corpus_gestures_keep_one_timing() {
                 };
                 let (queue, _) = gestus_motor::plan_programs(plan, &body, &settings).unwrap();
                 let (clip, _) = queue.render(fps, plan.end_time()).unwrap();
-                let into_reach = bimanual_timing(
-                    &clip.joint_track(joint("l_wrist")),
-                    &clip.joint_track(joint("r_wrist")),
+                let into_reach = bimanual_timing_of_poses(
+                    &clip.body,
+                    &clip.frames,
                     fps,
-                    &lateral,
                     &SegmentOptions::default(),
                 )
                 .unwrap();

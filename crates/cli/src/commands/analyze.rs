@@ -10,7 +10,7 @@ mod feedback;
 use std::path::{Path, PathBuf};
 
 use gestus_analysis::{
-    analyze_body, analyze_track, bimanual_timing, format_body_report, format_report,
+    analyze_body, analyze_track, bimanual_timing_of_poses, format_body_report, format_report,
     BimanualReport, CheckOptions, SegmentOptions, TrackReport,
 };
 use gestus_clip::Clip;
@@ -93,19 +93,10 @@ pub fn run(args: Args) -> Result<(), Failure> {
 /// does not say which gestures are two-handed, and two one-handed gestures
 /// that happen to overlap pair up too.
 fn two_arms(clip: &Clip, path: &Path) -> Result<BimanualReport, Failure> {
-    let joint = |name: &str| {
-        clip.body.joint_id(name).ok_or_else(|| {
-            Failure::BadInput(format!("{}: the body has no joint {name}", path.display()))
-        })
-    };
-    let (l, r) = (joint("l_wrist")?, joint("r_wrist")?);
-    let rest = clip.body.forward(&clip.body.rest_pose());
-    let lateral = rest.position[joint("l_shoulder")?] - rest.position[joint("r_shoulder")?];
-    bimanual_timing(
-        &clip.joint_track(l),
-        &clip.joint_track(r),
+    bimanual_timing_of_poses(
+        &clip.body,
+        &clip.frames,
         clip.fps,
-        &lateral,
         &SegmentOptions::default(),
     )
     .map_err(|e| Failure::BadInput(format!("{}: two arms: {e}", path.display())))
