@@ -1,9 +1,18 @@
-//! Reading and scheduling time and peak memory against block size: 10 to
-//! 10,000 behaviours in three shapes (beats bound to one long speech,
+//! Reading and scheduling time and peak memory against size: 10 to 10,000
+//! behaviours in one block, in four shapes (beats bound to one long speech,
 //! unbound beats, a chain of nods each starting where the last ends, the
-//! same chain written last nod first),
-//! printed as a table with time(10,000) / time(1,000).
-//! `cargo bench -p gestus-planner --bench scale`
+//! same chain written last nod first), and as many blocks of one beat each,
+//! appended one after another; printed as a table with
+//! time(10,000) / time(1,000).
+//!
+//! The sizes of a shape take turns, run after run (10, 100, 1,000, 10,000,
+//! then back down), so that what other processes do to the machine falls on
+//! every size alike; each size keeps its best run, and the ratio is also
+//! given as the median of the ratios of the runs taken side by side.
+//!
+//! `cargo bench -p gestus-planner --bench scale [-- SHAPE]`; with a size
+//! as well (`-- nods 10000`) one size of the shapes is scheduled over and
+//! over for a profiler, printing the time per behaviour.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -88,6 +97,17 @@ fn nod_chain_last_first(n: usize) -> String {
     format!("{HEADER}{nods}</bml>")
 }
 
+/// Blocks of one beat each, every one appended after the last.
+fn appended_blocks(n: usize) -> String {
+    (0..n)
+        .map(|i| {
+            format!(
+                "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"b{i}\" composition=\"APPEND\"><gesture id=\"g\" lexeme=\"BEAT\"/></bml>\n"
+            )
+        })
+        .collect()
+}
+
 /// CPU time of the calling thread. On a machine whose cores are shared,
 /// wall time counts the time other processes hold the core; the longer a
 /// run, the more of that it catches, which would bend the ratio between
@@ -104,49 +124,66 @@ fn thread_cpu() -> Duration {
     Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
 }
 
-/// One size of one shape: best of a few runs (fewer for the large sizes).
+/// One size of one shape: its best run, and every run's CPU times.
 struct Measured {
     read: Duration,
     cpu: Duration,
     wall: Duration,
     /// Peak of live memory during one schedule, above what was live before it.
     peak: usize,
+    /// The scheduling CPU time of each run, in turn.
+    runs: Vec<Duration>,
 }
 
-fn measure(xml: &str, timers: &DefaultTimers) -> Measured {
-    let runs = if xml.len() > 200_000 { 5 } else { 10 };
-    let mut read = Duration::MAX;
-    let mut doc = None;
-    for _ in 0..runs {
-        let c = thread_cpu();
-        let d = read_bml("bench.xml", xml).expect("generated BML reads");
-        read = read.min(thread_cpu() - c);
-        assert!(d.warnings.is_empty(), "{:?}", &d.warnings[..1]);
-        doc = Some(d);
+impl Measured {
+    fn new() -> Self {
+        Measured {
+            read: Duration::MAX,
+            cpu: Duration::MAX,
+            wall: Duration::MAX,
+            peak: 0,
+            runs: Vec::new(),
+        }
     }
-    let doc = doc.expect("at least one run");
+}
+
+/// Reads `xml` and schedules it once, caches evicted before; adds the
+/// run to `m`.
+fn run_once(xml: &str, timers: &DefaultTimers, sweep: &mut [u8], run: usize, m: &mut Measured) {
+    let c = thread_cpu();
+    let doc = read_bml("bench.xml", xml).expect("generated BML reads");
+    m.read = m.read.min(thread_cpu() - c);
+    assert!(doc.warnings.is_empty(), "{:?}", &doc.warnings[..1]);
     let ctx = timers.context();
-    let mut m = Measured {
-        read,
-        cpu: Duration::MAX,
-        wall: Duration::MAX,
-        peak: 0,
-    };
-    let mut sweep = vec![0u8; EVICT_BYTES];
-    for run in 0..runs {
-        evict(&mut sweep, run);
-        let before = LIVE.load(Ordering::Relaxed);
-        PEAK.store(before, Ordering::Relaxed);
-        let c = thread_cpu();
-        let t = Instant::now();
-        let r = schedule(&doc, &ctx);
-        m.wall = m.wall.min(t.elapsed());
-        m.cpu = m.cpu.min(thread_cpu() - c);
-        m.peak = m.peak.max(PEAK.load(Ordering::Relaxed) - before);
-        assert!(r.warnings.is_empty(), "{:?}", &r.warnings[..1]);
-        drop(r);
-    }
-    m
+    evict(sweep, run);
+    let before = LIVE.load(Ordering::Relaxed);
+    PEAK.store(before, Ordering::Relaxed);
+    let c = thread_cpu();
+    let t = Instant::now();
+    let r = schedule(&doc, &ctx);
+    let wall = t.elapsed();
+    let cpu = thread_cpu() - c;
+    m.wall = m.wall.min(wall);
+    m.cpu = m.cpu.min(cpu);
+    m.runs.push(cpu);
+    m.peak = m.peak.max(PEAK.load(Ordering::Relaxed) - before);
+    assert!(r.warnings.is_empty(), "{:?}", &r.warnings[..1]);
+}
+
+/// Runs of each size.
+const RUNS: usize = 10;
+
+/// The load average of the last minute (`/proc/loadavg`), if there is one.
+fn load() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|l| l.split_whitespace().next().map(str::to_string))
+        .unwrap_or_else(|| "unknown".into())
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
 }
 
 /// More than the caches hold (L2 is 2 MiB a core here): written over
@@ -167,30 +204,65 @@ fn ms(d: Duration) -> String {
 }
 
 fn main() {
-    // `cargo bench` passes --bench; any other argument picks the shapes
-    // whose name contains it (`cargo bench --bench scale -- nods`).
-    let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with("--"));
+    // `cargo bench` passes --bench; a word picks the shapes whose name
+    // contains it, a number one size to profile.
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with("--"))
+        .collect();
+    let filter = args.iter().find(|a| a.parse::<usize>().is_err());
+    let profile: Vec<usize> = args.iter().filter_map(|a| a.parse().ok()).collect();
     let body = Body::default();
     let timers = DefaultTimers::new(&body);
     let sizes = [10usize, 100, 1_000, 10_000];
-    let shapes: [(&str, Shape); 4] = [
+    let shapes: [(&str, Shape); 5] = [
         ("beats bound to one speech", beats_on_speech),
         ("unbound beats", unbound_beats),
         ("chain of nods", nod_chain),
         ("chain of nods written last first", nod_chain_last_first),
+        ("appended blocks of one beat", appended_blocks),
     ];
+    let chosen = shapes
+        .into_iter()
+        .filter(|(name, _)| filter.is_none_or(|f| name.contains(f.as_str())));
+    if !profile.is_empty() {
+        for (name, make) in chosen {
+            for &n in &profile {
+                let doc = read_bml("bench.xml", &make(n)).expect("generated BML reads");
+                let ctx = timers.context();
+                let rounds = (2_000_000 / n).max(1);
+                let c = thread_cpu();
+                for _ in 0..rounds {
+                    std::hint::black_box(schedule(&doc, &ctx));
+                }
+                let each = (thread_cpu() - c).as_secs_f64() / (rounds * n) as f64;
+                println!("{name}, {n}: {:.3} µs per behaviour", each * 1e6);
+            }
+        }
+        return;
+    }
+    let load_before = load();
     println!(
         "| shape | behaviours | read (CPU) | schedule (CPU) | schedule (wall) | peak memory |"
     );
     println!("|---|---:|---:|---:|---:|---:|");
     let mut ratios = Vec::new();
-    for (name, make) in shapes {
-        if filter.as_ref().is_some_and(|f| !name.contains(f.as_str())) {
-            continue;
+    let mut sweep = vec![0u8; EVICT_BYTES];
+    for (name, make) in chosen {
+        let texts: Vec<String> = sizes.iter().map(|&n| make(n)).collect();
+        let mut rows: Vec<Measured> = sizes.iter().map(|_| Measured::new()).collect();
+        for run in 0..RUNS {
+            // Up, then down: no size always follows the same one.
+            let order: Vec<usize> = if run % 2 == 0 {
+                (0..sizes.len()).collect()
+            } else {
+                (0..sizes.len()).rev().collect()
+            };
+            for k in order {
+                run_once(&texts[k], &timers, &mut sweep, run, &mut rows[k]);
+            }
         }
-        let mut rows = Vec::new();
-        for &n in &sizes {
-            let m = measure(&make(n), &timers);
+        for (&n, m) in sizes.iter().zip(&rows) {
             println!(
                 "| {name} | {n} | {} | {} | {} | {:.2} MB |",
                 ms(m.read),
@@ -198,15 +270,36 @@ fn main() {
                 ms(m.wall),
                 m.peak as f64 / 1e6
             );
-            rows.push(m);
         }
-        let ratio =
-            |f: fn(&Measured) -> Duration| f(&rows[3]).as_secs_f64() / f(&rows[2]).as_secs_f64();
-        ratios.push((name, ratio(|m| m.read), ratio(|m| m.cpu), ratio(|m| m.wall)));
+        let (small, large) = (&rows[2], &rows[3]);
+        let best = |f: fn(&Measured) -> Duration| f(large).as_secs_f64() / f(small).as_secs_f64();
+        let paired = median(
+            small
+                .runs
+                .iter()
+                .zip(&large.runs)
+                .map(|(a, b)| b.as_secs_f64() / a.as_secs_f64())
+                .collect(),
+        );
+        ratios.push((
+            name,
+            best(|m| m.read),
+            best(|m| m.cpu),
+            paired,
+            best(|m| m.wall),
+        ));
     }
     println!();
     println!("time(10000) / time(1000):");
-    for (name, read, cpu, wall) in ratios {
-        println!("{name}: read {read:.1}, schedule {cpu:.1} (CPU), {wall:.1} (wall)");
+    println!();
+    println!("| shape | read (CPU) | schedule (CPU, best runs) | schedule (CPU, median of side-by-side runs) | schedule (wall) |");
+    println!("|---|---:|---:|---:|---:|");
+    for (name, read, cpu, paired, wall) in ratios {
+        println!("| {name} | {read:.1} | {cpu:.1} | {paired:.1} | {wall:.1} |");
     }
+    println!();
+    println!(
+        "best of {RUNS} runs a size, sizes in turn; load average {load_before} before, {} after",
+        load()
+    );
 }

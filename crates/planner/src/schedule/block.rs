@@ -52,12 +52,16 @@ pub(super) struct Plan<'a> {
     prior: &'a Earlier,
     ctx: &'a SchedulerContext<'a>,
     pub nodes: Vec<Nodes>,
-    /// For each node: its behaviour and point (node 0, the block start, has none).
-    pub node_owner: Vec<Option<(usize, Point)>>,
+    /// Nodes of the system: the block start (node 0), then each behaviour's
+    /// points in turn (its seven sync points, speech `<sync>` points,
+    /// repeated strokes), so that a node's owner is found by search.
+    node_count: usize,
     /// Behaviour index by id (ids are unique within a block).
     ids: HashMap<&'a str, usize>,
     /// For each behaviour: the index of each speech `<sync>` by id.
-    text_ids: Vec<HashMap<String, usize>>,
+    text_ids: Vec<HashMap<&'a str, usize>>,
+    /// For each behaviour: what each of its sync attributes stands for.
+    attribute_targets: Vec<Vec<references::Target>>,
     live: Vec<bool>,
     protected: Vec<bool>,
     constraint_live: Vec<bool>,
@@ -123,7 +127,7 @@ impl<'a> Plan<'a> {
             prior,
             ctx,
             nodes: Vec::with_capacity(count),
-            node_owner: vec![None],
+            node_count: 1,
             ids: block
                 .behaviours
                 .iter()
@@ -132,6 +136,7 @@ impl<'a> Plan<'a> {
                 .map(|(i, b)| (b.id.as_str(), i))
                 .collect(),
             text_ids: Vec::with_capacity(count),
+            attribute_targets: Vec::with_capacity(count),
             live: vec![true; count],
             protected: block.behaviours.iter().map(|b| b.required).collect(),
             constraint_live: vec![true; block.constraints.len()],
@@ -147,31 +152,33 @@ impl<'a> Plan<'a> {
         };
         for (i, b) in block.behaviours.iter().enumerate() {
             let model = plan.initial_model(i, b);
-            plan.text_ids.push(
-                model
-                    .text_syncs
-                    .iter()
-                    .enumerate()
-                    .rev()
-                    .map(|(k, id)| (id.clone(), k))
-                    .collect(),
-            );
+            // The model's speech sync points are the text's, in order (none
+            // when the speech could not be timed).
+            let mut text_ids = HashMap::new();
+            if let BehaviourKind::Speech(spec) = &b.kind {
+                if !model.text_syncs.is_empty() {
+                    for (k, id) in spec.sync_ids().enumerate() {
+                        text_ids.entry(id).or_insert(k);
+                    }
+                }
+            }
+            plan.text_ids.push(text_ids);
             plan.models.push(model);
         }
-        for i in 0..count {
-            let model = &plan.models[i];
-            let next = |p: Point, owner: &mut Vec<Option<(usize, Point)>>| {
-                owner.push(Some((i, p)));
-                owner.len() - 1
-            };
-            let std = SyncName::ALL.map(|s| next(Point::Sync(s), &mut plan.node_owner));
-            let text = (0..model.text_syncs.len())
-                .map(|k| next(Point::Text(k), &mut plan.node_owner))
-                .collect();
-            let repeats = (0..model.repeats)
-                .map(|k| next(Point::Repeat(k), &mut plan.node_owner))
-                .collect();
+        for model in &plan.models {
+            let first = plan.node_count;
+            let std = std::array::from_fn(|k| first + k);
+            let text_end = first + 7 + model.text_syncs.len();
+            let text = (first + 7..text_end).collect();
+            let repeats = (text_end..text_end + model.repeats).collect();
+            plan.node_count = text_end + model.repeats;
             plan.nodes.push(Nodes { std, text, repeats });
+        }
+        // References are resolved once: only whether their behaviour is
+        // still live changes while the block is solved.
+        for b in &block.behaviours {
+            let targets = b.timing.iter().map(|t| plan.target(&t.reference)).collect();
+            plan.attribute_targets.push(targets);
         }
         // A behaviour a required constraint refers to may not be given up either.
         for c in block.constraints.iter().filter(|c| c.required) {
@@ -239,36 +246,36 @@ impl<'a> Plan<'a> {
             failed: false,
             replaced: false,
         };
-        let Some((sys, earliest)) = self.solve() else {
+        let Some((solver, potential)) = self.solve() else {
             result.failed = self.failed;
             return result;
         };
-        let provisional = self.prefer(&sys, earliest);
-        let before = self.models.clone();
-        self.choose_limbs(&provisional);
+        let provisional = self.prefer(solver, potential);
         // Unchanged durations (no arm gesture, or arms as assumed): the
         // provisional solution is the final one.
-        let d = if self.models == before {
+        let d = if !self.choose_limbs(&provisional) {
             provisional
         } else {
-            let Some((sys, earliest)) = self.solve() else {
+            let Some((solver, potential)) = self.solve() else {
                 result.failed = self.failed;
                 return result;
             };
-            self.prefer(&sys, earliest)
+            self.prefer(solver, potential)
         };
+        result
+            .behaviours
+            .reserve(self.live.iter().filter(|&&l| l).count());
         for (i, b) in self.block.behaviours.iter().enumerate() {
             if !self.live[i] {
                 continue;
             }
             let nodes = &self.nodes[i];
-            let model = &self.models[i];
             let sync = nodes.std.map(|n| self.time(&d, n));
-            let text_syncs = model
-                .text_syncs
-                .iter()
+            // The plan is done with: what it holds moves into the result.
+            let text_syncs = std::mem::take(&mut self.models[i].text_syncs)
+                .into_iter()
                 .zip(&nodes.text)
-                .map(|(id, &n)| (id.clone(), self.time(&d, n)))
+                .map(|(id, &n)| (id, self.time(&d, n)))
                 .collect();
             let stroke_repeats = nodes.repeats.iter().map(|&n| self.time(&d, n)).collect();
             let name = |k: Option<usize>| k.map(|k| self.block.behaviours[k].id.clone());
@@ -282,8 +289,8 @@ impl<'a> Plan<'a> {
                 hands: if is_arm(b) { self.hands[i] } else { None },
                 coarticulates_into: name(self.coart_into[i]),
                 coarticulated_from: name(self.coart_from[i]),
-                speech: self.speech[i].clone(),
-                speech_provider: self.speech_provider[i].clone(),
+                speech: self.speech[i].take(),
+                speech_provider: self.speech_provider[i].take(),
                 performed: self.performed[i],
             });
         }
@@ -298,13 +305,29 @@ impl<'a> Plan<'a> {
 
     /// `behaviour:point` for messages.
     pub(super) fn node_name(&self, node: usize) -> String {
-        match self.node_owner[node] {
-            None => "the block start".to_string(),
-            Some((b, p)) => format!(
-                "{}:{}",
-                self.block.behaviours[b].id,
-                point_name(&self.models[b], p)
-            ),
+        if node == 0 {
+            return "the block start".to_string();
         }
+        // The last behaviour whose first node is at or before this one.
+        let b = self.nodes.partition_point(|n| n.std[0] <= node) - 1;
+        let nodes = &self.nodes[b];
+        let k = node - nodes.std[0];
+        let p = if k < 7 {
+            Point::Sync(SyncName::ALL[k])
+        } else if k < 7 + nodes.text.len() {
+            Point::Text(k - 7)
+        } else {
+            Point::Repeat(k - 7 - nodes.text.len())
+        };
+        format!(
+            "{}:{}",
+            self.block.behaviours[b].id,
+            point_name(&self.models[b], p)
+        )
+    }
+
+    /// Nodes of the system.
+    pub(super) fn node_count(&self) -> usize {
+        self.node_count
     }
 }

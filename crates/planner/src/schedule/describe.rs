@@ -56,7 +56,7 @@ pub(super) fn describe_cycle(
             weight += cycle[j].weight;
             j += 1;
         }
-        let (from, to) = (cycle[k].from, cycle[j - 1].to);
+        let (from, to) = (cycle[k].from as usize, cycle[j - 1].to as usize);
         let text = match owner {
             Owner::Bound => "nothing may start before the block".to_string(),
             Owner::Structure(b) => {

@@ -5,7 +5,10 @@
 //! nearest a target that keeps the system consistent.
 //!
 //! An equality `x_b = x_a + c` is the two inequalities `x_b - x_a >= c` and
-//! `x_a - x_b >= -c`.
+//! `x_a - x_b >= -c`. An inequality may also carry a preferred weight at
+//! least as large: the longest paths with some edges at their preferred
+//! weights are the earliest times with those preferences met as well, found
+//! on the same adjacency and components.
 //!
 //! The fixing keeps a feasible solution `p` as a potential: with reduced
 //! costs `p[v] - p[u] - w >= 0`, longest paths become shortest paths with
@@ -13,6 +16,11 @@
 //! difference is a Dijkstra search that stops as soon as the target is known
 //! to fit, and moving the solution to a new equality touches only the nodes
 //! that search reached (incremental propagation after Cotton & Maler 2006).
+//!
+//! Node and edge indices are stored as `u32` and the adjacency as compressed
+//! rows with the head and weight of each edge side by side: a block of
+//! 10,000 behaviours has 70,000 nodes, and what the searches walk should
+//! stay in as few cache lines as it can.
 
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, VecDeque};
@@ -21,13 +29,15 @@ use std::collections::{BinaryHeap, VecDeque};
 /// from turning a consistent cycle of equalities into an "infeasible" one.
 pub const EPS: f64 = 1e-9;
 
-/// `x_to >= x_from + weight`; `tag` says who asked for it.
+/// `x_to >= x_from + weight`; `tag` says who asked for it; `preferred`
+/// (at least `weight`) is the weight it has where preferences are met.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Edge {
-    pub from: usize,
-    pub to: usize,
+    pub from: u32,
+    pub to: u32,
+    pub tag: u32,
     pub weight: f64,
-    pub tag: usize,
+    pub preferred: f64,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -36,50 +46,92 @@ pub struct System {
     pub edges: Vec<Edge>,
 }
 
-/// Edge indices leaving each node (compressed rows).
-struct Outgoing {
-    start: Vec<usize>,
-    edges: Vec<usize>,
+/// Index to `u32`: a block's nodes and edges are bounded by the reader's
+/// caps far below 4·10⁹.
+fn index(i: usize) -> u32 {
+    u32::try_from(i).expect("a system has fewer than 2^32 nodes and edges")
 }
 
-impl Outgoing {
-    fn new(system: &System) -> Self {
-        let mut start = vec![0usize; system.nodes + 1];
-        for e in &system.edges {
-            start[e.from + 1] += 1;
+/// The kept edges leaving each node, in compressed rows: for each position
+/// its head, its weight and the edge it stands for.
+struct Rows {
+    start: Vec<u32>,
+    to: Vec<u32>,
+    weight: Vec<f64>,
+    edge: Vec<u32>,
+}
+
+impl Rows {
+    fn new(system: &System, keep: impl Fn(&Edge) -> bool) -> Self {
+        let n = system.nodes;
+        let mut start = vec![0u32; n + 1];
+        for e in system.edges.iter().filter(|e| keep(e)) {
+            start[e.from as usize + 1] += 1;
         }
-        for v in 0..system.nodes {
+        for v in 0..n {
             start[v + 1] += start[v];
         }
-        let mut fill = start.clone();
-        let mut edges = vec![0usize; system.edges.len()];
+        let m = start[n] as usize;
+        let mut fill: Vec<u32> = start[..n].to_vec();
+        let mut to = vec![0u32; m];
+        let mut weight = vec![0f64; m];
+        let mut edge = vec![0u32; m];
         for (k, e) in system.edges.iter().enumerate() {
-            edges[fill[e.from]] = k;
-            fill[e.from] += 1;
+            if !keep(e) {
+                continue;
+            }
+            let p = fill[e.from as usize] as usize;
+            fill[e.from as usize] += 1;
+            to[p] = e.to;
+            weight[p] = e.weight;
+            edge[p] = index(k);
         }
-        Self { start, edges }
+        Self {
+            start,
+            to,
+            weight,
+            edge,
+        }
     }
 
-    fn of(&self, v: usize) -> &[usize] {
-        &self.edges[self.start[v]..self.start[v + 1]]
+    fn of(&self, v: usize) -> std::ops::Range<usize> {
+        self.start[v] as usize..self.start[v + 1] as usize
     }
 }
 
 impl System {
     pub fn new(nodes: usize) -> Self {
+        Self::with_capacity(nodes, 0)
+    }
+
+    /// A system with room for `edges` edges.
+    pub fn with_capacity(nodes: usize, edges: usize) -> Self {
         Self {
             nodes,
-            edges: Vec::new(),
+            edges: Vec::with_capacity(edges),
         }
     }
 
     /// `x_to >= x_from + weight`.
     pub fn at_least(&mut self, from: usize, to: usize, weight: f64, tag: usize) {
+        self.at_least_preferring(from, to, weight, weight, tag);
+    }
+
+    /// `x_to >= x_from + weight`, preferably `x_to >= x_from + preferred`.
+    pub fn at_least_preferring(
+        &mut self,
+        from: usize,
+        to: usize,
+        weight: f64,
+        preferred: f64,
+        tag: usize,
+    ) {
         self.edges.push(Edge {
-            from,
-            to,
+            from: index(from),
+            to: index(to),
+            tag: index(tag),
             weight,
-            tag,
+            preferred: preferred.max(weight),
         });
     }
 
@@ -93,63 +145,137 @@ impl System {
     /// no path): with `x_source = 0`, the earliest times that satisfy every
     /// constraint. A positive cycle makes the system infeasible; then the
     /// edges of one such cycle are returned.
-    ///
-    /// Bellman–Ford, component by component ([`Self::relax`]); every `nodes` relaxations the
-    /// predecessor graph is searched for a cycle, which appears there soon
-    /// after a positive cycle is first gone round (amortised cycle detection,
-    /// Cherkassky & Goldberg 1999), so an infeasible system costs little more
-    /// than a feasible one.
     pub fn longest_from(&self, source: usize) -> Result<Vec<f64>, Vec<Edge>> {
-        let mut dist = vec![f64::NEG_INFINITY; self.nodes];
-        dist[source] = 0.0;
-        self.relax(dist, |_| true)
+        Solver::new(self.clone()).longest_from(source)
     }
 
     /// A positive cycle of the edges that `keep` accepts, if there is one
     /// (every node starts at 0, as from a source that reaches all of them).
     pub fn positive_cycle(&self, keep: impl Fn(&Edge) -> bool) -> Option<Vec<Edge>> {
-        self.relax(vec![0.0; self.nodes], keep).err()
+        Solver::with(self.clone(), keep)
+            .relax(vec![0.0; self.nodes], None)
+            .err()
+    }
+}
+
+/// A system's adjacency and its strongly connected components, made once
+/// and searched several times (the earliest times with and without
+/// preferences), then handed on to the [`Fixing`].
+pub struct Solver {
+    system: System,
+    rows: Rows,
+    /// Each node's component.
+    component: Vec<u32>,
+    /// The nodes of one component after another ...
+    members: Vec<u32>,
+    /// ... and where each component's nodes end.
+    ends: Vec<u32>,
+}
+
+impl Solver {
+    pub fn new(system: System) -> Self {
+        Self::with(system, |_| true)
     }
 
-    /// Bellman–Ford from `dist`, one strongly connected component of the
-    /// kept edges after another in topological order, each with a FIFO
-    /// queue of its own nodes (starting with those `dist` already reaches).
-    /// Taking the components in order makes the pass over a long chain of
-    /// behaviours linear whatever order their nodes were numbered in; a
-    /// single FIFO queue would go round the whole queue once per link.
-    fn relax(
+    fn with(system: System, keep: impl Fn(&Edge) -> bool) -> Self {
+        let rows = Rows::new(&system, keep);
+        let (component, members, ends) = components(system.nodes, &rows);
+        Self {
+            system,
+            rows,
+            component,
+            members,
+            ends,
+        }
+    }
+
+    pub fn system(&self) -> &System {
+        &self.system
+    }
+
+    /// [`System::longest_from`] on this adjacency.
+    pub fn longest_from(&self, source: usize) -> Result<Vec<f64>, Vec<Edge>> {
+        let mut dist = vec![f64::NEG_INFINITY; self.system.nodes];
+        dist[source] = 0.0;
+        self.relax(dist, None)
+    }
+
+    /// The longest distances with the edges that `prefer` accepts at their
+    /// preferred weights (a positive cycle is returned as its edges are).
+    pub fn longest_preferring(
         &self,
-        mut dist: Vec<f64>,
-        keep: impl Fn(&Edge) -> bool,
+        source: usize,
+        prefer: impl Fn(&Edge) -> bool,
     ) -> Result<Vec<f64>, Vec<Edge>> {
-        let n = self.nodes;
-        let out = Outgoing::new(self);
-        let (component, members, ends) = self.components(&out, &keep);
-        let mut pred: Vec<Option<usize>> = vec![None; n];
+        let weights: Vec<f64> = self
+            .rows
+            .edge
+            .iter()
+            .zip(&self.rows.weight)
+            .map(|(&k, &w)| {
+                let e = &self.system.edges[k as usize];
+                if prefer(e) {
+                    e.preferred
+                } else {
+                    w
+                }
+            })
+            .collect();
+        let mut dist = vec![f64::NEG_INFINITY; self.system.nodes];
+        dist[source] = 0.0;
+        self.relax(dist, Some(&weights))
+    }
+
+    /// The fixing of this system, from a solution of it, with room for
+    /// `fixes` differences to be fixed.
+    pub fn into_fixing(self, potential: Vec<f64>, fixes: usize) -> Fixing {
+        Fixing::from_rows(self.rows, potential, fixes)
+    }
+
+    /// Bellman–Ford from `dist`, one strongly connected component after
+    /// another in topological order, each with a FIFO queue of its own
+    /// nodes (starting with those `dist` already reaches). Taking the
+    /// components in order makes the pass over a long chain of behaviours
+    /// linear whatever order their nodes were numbered in; a single FIFO
+    /// queue would go round the whole queue once per link. Every `nodes`
+    /// relaxations the predecessor graph is searched for a cycle, which
+    /// appears there soon after a positive cycle is first gone round
+    /// (amortised cycle detection, Cherkassky & Goldberg 1999), so an
+    /// infeasible system costs little more than a feasible one. `weights`
+    /// (by position in the rows) replace the edges' own.
+    fn relax(&self, mut dist: Vec<f64>, weights: Option<&[f64]>) -> Result<Vec<f64>, Vec<Edge>> {
+        let n = self.system.nodes;
+        let rows = &self.rows;
+        let weights = weights.unwrap_or(&rows.weight[..]);
+        // The position in the rows of each node's last improving edge.
+        let mut pred: Vec<u32> = vec![NONE; n];
         let mut queued = vec![false; n];
-        let mut queue: VecDeque<usize> = VecDeque::new();
+        let mut queue: VecDeque<u32> = VecDeque::new();
         let mut relaxations = 0usize;
-        for c in (0..ends.len()).rev() {
-            let group = &members[if c == 0 { 0 } else { ends[c - 1] }..ends[c]];
-            for &v in group.iter().filter(|&&v| dist[v] > f64::NEG_INFINITY) {
-                queued[v] = true;
+        for c in (0..self.ends.len()).rev() {
+            let first = if c == 0 { 0 } else { self.ends[c - 1] as usize };
+            let group = &self.members[first..self.ends[c] as usize];
+            for &v in group
+                .iter()
+                .filter(|&&v| dist[v as usize] > f64::NEG_INFINITY)
+            {
+                queued[v as usize] = true;
                 queue.push_back(v);
             }
             while let Some(u) = queue.pop_front() {
+                let u = u as usize;
                 queued[u] = false;
-                for &k in out.of(u) {
-                    let e = &self.edges[k];
-                    if !keep(e) {
-                        continue;
-                    }
-                    let candidate = dist[u] + e.weight;
-                    if candidate > dist[e.to] + EPS {
-                        dist[e.to] = candidate;
-                        pred[e.to] = Some(k);
+                let here = self.component[u];
+                for p in rows.of(u) {
+                    let v = rows.to[p] as usize;
+                    let candidate = dist[u] + weights[p];
+                    if candidate > dist[v] + EPS {
+                        dist[v] = candidate;
+                        pred[v] = index(p);
                         // A later component is relaxed when its turn comes.
-                        if component[e.to] == component[u] && !queued[e.to] {
-                            queued[e.to] = true;
-                            queue.push_back(e.to);
+                        if self.component[v] == here && !queued[v] {
+                            queued[v] = true;
+                            queue.push_back(index(v));
                         }
                         relaxations += 1;
                         if relaxations.is_multiple_of(n.max(1)) {
@@ -164,88 +290,15 @@ impl System {
         Ok(dist)
     }
 
-    /// The strongly connected components of the kept edges (Tarjan 1972,
-    /// without recursion, so that a chain of thousands of nodes needs no
-    /// deep stack): each node's component, the nodes of one component
-    /// after another, and where each component's nodes end. Components are
-    /// numbered in reverse topological order: an edge between two leads to
-    /// the lower number.
-    fn components(
-        &self,
-        out: &Outgoing,
-        keep: &impl Fn(&Edge) -> bool,
-    ) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
-        const UNSEEN: usize = usize::MAX;
-        let n = self.nodes;
-        let mut index = vec![UNSEEN; n];
-        let mut low = vec![0usize; n];
-        let mut on_stack = vec![false; n];
-        let mut stack: Vec<usize> = Vec::new();
-        let mut component = vec![UNSEEN; n];
-        let mut members: Vec<usize> = Vec::with_capacity(n);
-        let mut ends: Vec<usize> = Vec::new();
-        // (node, how many of its edges were followed)
-        let mut calls: Vec<(usize, usize)> = Vec::new();
-        let mut counter = 0usize;
-        for root in 0..n {
-            if index[root] != UNSEEN {
-                continue;
-            }
-            index[root] = counter;
-            low[root] = counter;
-            counter += 1;
-            stack.push(root);
-            on_stack[root] = true;
-            calls.push((root, 0));
-            while let Some(&mut (v, ref mut followed)) = calls.last_mut() {
-                let edges = out.of(v);
-                if *followed < edges.len() {
-                    let e = &self.edges[edges[*followed]];
-                    *followed += 1;
-                    if !keep(e) {
-                        continue;
-                    }
-                    let w = e.to;
-                    if index[w] == UNSEEN {
-                        index[w] = counter;
-                        low[w] = counter;
-                        counter += 1;
-                        stack.push(w);
-                        on_stack[w] = true;
-                        calls.push((w, 0));
-                    } else if on_stack[w] {
-                        low[v] = low[v].min(index[w]);
-                    }
-                    continue;
-                }
-                calls.pop();
-                if let Some(&(parent, _)) = calls.last() {
-                    low[parent] = low[parent].min(low[v]);
-                }
-                if low[v] == index[v] {
-                    let id = ends.len();
-                    let first = members.len();
-                    while let Some(w) = stack.pop() {
-                        on_stack[w] = false;
-                        component[w] = id;
-                        members.push(w);
-                        if w == v {
-                            break;
-                        }
-                    }
-                    // In the order the nodes were reached.
-                    members[first..].reverse();
-                    ends.push(members.len());
-                }
-            }
-        }
-        (component, members, ends)
+    /// The node a position of the rows leaves from.
+    fn tail(&self, p: u32) -> usize {
+        self.system.edges[self.rows.edge[p as usize] as usize].from as usize
     }
 
     /// A cycle of the predecessor graph, as edges in order; with strict
     /// improvements every such cycle is a positive cycle of the system.
-    fn predecessor_cycle(&self, pred: &[Option<usize>]) -> Option<Vec<Edge>> {
-        let n = self.nodes;
+    fn predecessor_cycle(&self, pred: &[u32]) -> Option<Vec<Edge>> {
+        let n = self.system.nodes;
         // 0: not seen; walk number + 1 otherwise.
         let mut seen = vec![0usize; n];
         for first in 0..n {
@@ -260,9 +313,12 @@ impl System {
                     let mut cycle = Vec::new();
                     let mut u = v;
                     loop {
-                        let k = pred[u]?;
-                        cycle.push(self.edges[k]);
-                        u = self.edges[k].from;
+                        let p = pred[u];
+                        if p == NONE {
+                            return None;
+                        }
+                        cycle.push(self.system.edges[self.rows.edge[p as usize] as usize]);
+                        u = self.tail(p);
                         if u == v {
                             break;
                         }
@@ -275,8 +331,8 @@ impl System {
                 }
                 seen[v] = walk;
                 match pred[v] {
-                    Some(k) => v = self.edges[k].from,
-                    None => break,
+                    NONE => break,
+                    p => v = self.tail(p),
                 }
             }
         }
@@ -284,9 +340,80 @@ impl System {
     }
 }
 
+const NONE: u32 = u32::MAX;
+
+/// The strongly connected components of the rows (Tarjan 1972, without
+/// recursion, so that a chain of thousands of nodes needs no deep stack):
+/// each node's component, the nodes of one component after another, and
+/// where each component's nodes end. Components are numbered in reverse
+/// topological order: an edge between two leads to the lower number.
+fn components(n: usize, rows: &Rows) -> (Vec<u32>, Vec<u32>, Vec<u32>) {
+    const UNSEEN: u32 = u32::MAX;
+    let mut order = vec![UNSEEN; n];
+    let mut low = vec![0u32; n];
+    let mut on_stack = vec![false; n];
+    let mut stack: Vec<u32> = Vec::new();
+    let mut component = vec![UNSEEN; n];
+    let mut members: Vec<u32> = Vec::with_capacity(n);
+    let mut ends: Vec<u32> = Vec::new();
+    // (node, the position of the next of its edges to follow)
+    let mut calls: Vec<(u32, u32)> = Vec::new();
+    let mut counter = 0u32;
+    for root in 0..n {
+        if order[root] != UNSEEN {
+            continue;
+        }
+        order[root] = counter;
+        low[root] = counter;
+        counter += 1;
+        stack.push(index(root));
+        on_stack[root] = true;
+        calls.push((index(root), rows.start[root]));
+        while let Some(&mut (v, ref mut next)) = calls.last_mut() {
+            let v = v as usize;
+            if *next < rows.start[v + 1] {
+                let w = rows.to[*next as usize] as usize;
+                *next += 1;
+                if order[w] == UNSEEN {
+                    order[w] = counter;
+                    low[w] = counter;
+                    counter += 1;
+                    stack.push(index(w));
+                    on_stack[w] = true;
+                    calls.push((index(w), rows.start[w]));
+                } else if on_stack[w] {
+                    low[v] = low[v].min(order[w]);
+                }
+                continue;
+            }
+            calls.pop();
+            if let Some(&(parent, _)) = calls.last() {
+                let parent = parent as usize;
+                low[parent] = low[parent].min(low[v]);
+            }
+            if low[v] == order[v] {
+                let id = index(ends.len());
+                let first = members.len();
+                while let Some(w) = stack.pop() {
+                    on_stack[w as usize] = false;
+                    component[w as usize] = id;
+                    members.push(w);
+                    if w as usize == v {
+                        break;
+                    }
+                }
+                // In the order the nodes were reached.
+                members[first..].reverse();
+                ends.push(index(members.len()));
+            }
+        }
+    }
+    (component, members, ends)
+}
+
 /// A non-negative distance in a Dijkstra heap (smallest first).
 #[derive(PartialEq)]
-struct Reached(f64, usize);
+struct Reached(f64, u32);
 
 impl Eq for Reached {}
 
@@ -306,46 +433,19 @@ impl Ord for Reached {
 /// added since as a list per node in one arena. One allocation for all
 /// nodes rather than one each: a block of 10,000 behaviours has 70,000.
 struct Graph {
-    start: Vec<usize>,
-    base: Vec<(usize, f64)>,
+    start: Vec<u32>,
+    to: Vec<u32>,
+    weight: Vec<f64>,
     /// First added edge of each node (`NONE`: none yet).
-    head: Vec<usize>,
-    /// (to, weight, next added edge of the same node)
-    added: Vec<(usize, f64, usize)>,
+    head: Vec<u32>,
+    /// (to, next added edge of the same node, weight)
+    added: Vec<(u32, u32, f64)>,
 }
 
-const NONE: usize = usize::MAX;
-
 impl Graph {
-    fn new(system: &System) -> Self {
-        let rows = Outgoing::new(system);
-        let base = rows
-            .edges
-            .iter()
-            .map(|&k| (system.edges[k].to, system.edges[k].weight))
-            .collect();
-        Self {
-            start: rows.start,
-            base,
-            head: vec![NONE; system.nodes],
-            added: Vec::new(),
-        }
-    }
-
     fn add(&mut self, from: usize, to: usize, weight: f64) {
-        self.added.push((to, weight, self.head[from]));
-        self.head[from] = self.added.len() - 1;
-    }
-
-    fn out(&self, u: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
-        let added = std::iter::successors((self.head[u] != NONE).then_some(self.head[u]), |&k| {
-            (self.added[k].2 != NONE).then_some(self.added[k].2)
-        })
-        .map(|k| (self.added[k].0, self.added[k].1));
-        self.base[self.start[u]..self.start[u + 1]]
-            .iter()
-            .copied()
-            .chain(added)
+        self.added.push((index(to), self.head[from], weight));
+        self.head[from] = index(self.added.len() - 1);
     }
 }
 
@@ -357,18 +457,56 @@ pub struct Fixing {
     potential: Vec<f64>,
     /// Search state, reset after each search (only the nodes it reached).
     dist: Vec<f64>,
-    reached: Vec<usize>,
+    reached: Vec<u32>,
+    heap: BinaryHeap<Reached>,
+    /// Nodes settled at the distance being settled, not yet expanded.
+    level: Vec<u32>,
 }
 
 impl Fixing {
     /// `potential` must satisfy every constraint of `system` (for instance
     /// its earliest times, or those of a system with more constraints).
     pub fn new(system: &System, potential: Vec<f64>) -> Self {
+        Self::from_rows(Rows::new(system, |_| true), potential, 0)
+    }
+
+    fn from_rows(rows: Rows, potential: Vec<f64>, fixes: usize) -> Self {
+        let n = potential.len();
         Self {
-            graph: Graph::new(system),
+            graph: Graph {
+                start: rows.start,
+                to: rows.to,
+                weight: rows.weight,
+                head: vec![NONE; n],
+                // Two edges for each fixed difference.
+                added: Vec::with_capacity(2 * fixes),
+            },
             potential,
-            dist: vec![f64::INFINITY; system.nodes],
+            dist: vec![f64::INFINITY; n],
             reached: Vec::new(),
+            heap: BinaryHeap::new(),
+            level: Vec::new(),
+        }
+    }
+
+    /// Follows the edge `u -> v` of weight `w` from `u` settled at `d`.
+    /// An edge of no reduced cost settles `v` at `d` too (it goes on the
+    /// level, not through the heap: most edges of a solved system are tight).
+    fn follow(&mut self, d: f64, u: usize, v: usize, w: f64, bound: f64) {
+        // Rounding may leave a tight edge a hair below zero.
+        let reduced = (self.potential[v] - self.potential[u] - w).max(0.0);
+        let candidate = d + reduced;
+        // Nothing at or beyond the bound is settled: no need to queue it.
+        if candidate < self.dist[v] && candidate < bound {
+            if self.dist[v] == f64::INFINITY {
+                self.reached.push(index(v));
+            }
+            self.dist[v] = candidate;
+            if reduced == 0.0 {
+                self.level.push(index(v));
+            } else {
+                self.heap.push(Reached(candidate, index(v)));
+            }
         }
     }
 
@@ -376,40 +514,45 @@ impl Fixing {
     /// `bound`; stops early when `goal` is settled and returns its distance.
     /// Settled nodes keep their distance in `dist` until [`Self::reset`].
     fn search(&mut self, source: usize, goal: Option<usize>, bound: f64) -> Option<f64> {
-        let mut heap = BinaryHeap::new();
         self.dist[source] = 0.0;
-        self.reached.push(source);
-        heap.push(Reached(0.0, source));
-        while let Some(Reached(d, u)) = heap.pop() {
-            if d > self.dist[u] {
+        self.reached.push(index(source));
+        self.heap.push(Reached(0.0, index(source)));
+        let mut found = None;
+        'settle: while let Some(Reached(d, u)) = self.heap.pop() {
+            if d > self.dist[u as usize] {
                 continue;
             }
             if d >= bound {
                 break;
             }
-            if Some(u) == goal {
-                return Some(d);
-            }
-            for (v, w) in self.graph.out(u) {
-                // Rounding may leave a tight edge a hair below zero.
-                let reduced = (self.potential[v] - self.potential[u] - w).max(0.0);
-                let candidate = d + reduced;
-                // Nothing at or beyond the bound is settled: no need to queue it.
-                if candidate < self.dist[v] && candidate < bound {
-                    if self.dist[v] == f64::INFINITY {
-                        self.reached.push(v);
-                    }
-                    self.dist[v] = candidate;
-                    heap.push(Reached(candidate, v));
+            self.level.push(u);
+            while let Some(x) = self.level.pop() {
+                let x = x as usize;
+                if Some(x) == goal {
+                    found = Some(d);
+                    break 'settle;
+                }
+                let base = self.graph.start[x] as usize..self.graph.start[x + 1] as usize;
+                for p in base {
+                    let (v, w) = (self.graph.to[p] as usize, self.graph.weight[p]);
+                    self.follow(d, x, v, w, bound);
+                }
+                let mut k = self.graph.head[x];
+                while k != NONE {
+                    let (v, next, w) = self.graph.added[k as usize];
+                    self.follow(d, x, v as usize, w, bound);
+                    k = next;
                 }
             }
         }
-        None
+        self.heap.clear();
+        self.level.clear();
+        found
     }
 
     fn reset(&mut self) {
         for &v in &self.reached {
-            self.dist[v] = f64::INFINITY;
+            self.dist[v as usize] = f64::INFINITY;
         }
         self.reached.clear();
     }
@@ -450,9 +593,9 @@ impl Fixing {
             // Everything the raise reaches moves by what is left of it
             // (nodes settled at distance >= shift do not move).
             for &v in &self.reached {
-                let d = self.dist[v];
+                let d = self.dist[v as usize];
                 if d < shift {
-                    self.potential[v] += shift - d;
+                    self.potential[v as usize] += shift - d;
                 }
             }
             self.reset();
@@ -471,13 +614,15 @@ impl Fixing {
     pub fn earliest_from(&mut self, source: usize) -> Vec<f64> {
         self.search(source, None, f64::INFINITY);
         let base = self.potential[source];
-        let times = (0..self.dist.len())
-            .map(|v| {
-                let d = self.dist[v];
+        let times = self
+            .dist
+            .iter()
+            .zip(&self.potential)
+            .map(|(&d, &p)| {
                 if d == f64::INFINITY {
                     f64::NEG_INFINITY
                 } else {
-                    self.potential[v] - base - d
+                    p - base - d
                 }
             })
             .collect();

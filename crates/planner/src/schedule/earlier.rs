@@ -9,10 +9,12 @@ use std::collections::{BTreeMap, HashMap};
 
 use super::hands::Arm;
 use super::{ScheduledBehaviour, ScheduledBlock};
-use crate::bml::SyncName;
+use crate::bml::{Block, RefTarget, SyncName};
 
 /// The blocks so far, and indices of the live ones (those after the last
-/// REPLACE).
+/// REPLACE). A block's behaviours are indexed, and its arm gestures added
+/// to the history, only when a later block comes that may need them: a
+/// document of one block pays nothing for them.
 #[derive(Default)]
 pub(super) struct Earlier {
     blocks: Vec<ScheduledBlock>,
@@ -22,12 +24,37 @@ pub(super) struct Earlier {
     end: f64,
     /// Live block by id (the first of an id).
     ids: HashMap<String, usize>,
-    /// For each block: its behaviours by id (the first of an id), and the
-    /// speech `<sync>` times of each speech by sync id.
-    behaviours: Vec<HashMap<String, usize>>,
-    syncs: Vec<HashMap<usize, HashMap<String, f64>>>,
-    /// The live blocks' arm gestures.
+    /// For each block, once a later block refers to it: its behaviours by
+    /// id (the first of an id), and the speech `<sync>` times of each
+    /// speech by sync id.
+    indexed: Vec<Option<Index>>,
+    /// The live blocks' arm gestures ...
     arms: ArmHistory,
+    /// ... of the blocks before this one.
+    arms_until: usize,
+}
+
+struct Index {
+    behaviours: HashMap<String, usize>,
+    syncs: HashMap<usize, HashMap<String, f64>>,
+}
+
+impl Index {
+    fn new(block: &ScheduledBlock) -> Self {
+        let mut behaviours = HashMap::with_capacity(block.behaviours.len());
+        let mut syncs = HashMap::new();
+        for (i, b) in block.behaviours.iter().enumerate() {
+            behaviours.entry(b.id.clone()).or_insert(i);
+            if !b.text_syncs.is_empty() {
+                let mut by_id = HashMap::with_capacity(b.text_syncs.len());
+                for (id, t) in &b.text_syncs {
+                    by_id.entry(id.clone()).or_insert(*t);
+                }
+                syncs.insert(i, by_id);
+            }
+        }
+        Index { behaviours, syncs }
+    }
 }
 
 impl Earlier {
@@ -45,45 +72,68 @@ impl Earlier {
         self.end = 0.0;
         self.ids.clear();
         self.arms = ArmHistory::default();
+        self.arms_until = self.blocks.len();
     }
 
     pub fn push(&mut self, block: ScheduledBlock) {
         let k = self.blocks.len();
         self.ids.entry(block.id.clone()).or_insert(k);
         self.end = self.end.max(block.end);
-        let mut behaviours = HashMap::with_capacity(block.behaviours.len());
-        let mut syncs = HashMap::new();
-        for (i, b) in block.behaviours.iter().enumerate() {
-            behaviours.entry(b.id.clone()).or_insert(i);
-            if !b.text_syncs.is_empty() {
-                let mut by_id = HashMap::with_capacity(b.text_syncs.len());
-                for (id, t) in &b.text_syncs {
-                    by_id.entry(id.clone()).or_insert(*t);
-                }
-                syncs.insert(i, by_id);
-            }
-            if let Some(hands) = b.hands {
-                for &arm in hands.arms() {
-                    self.arms.insert(arm, b.sync[0], b.sync[4], b.sync[6]);
+        self.indexed.push(None);
+        self.blocks.push(block);
+    }
+
+    /// Makes ready what `block` may ask of the blocks before it: the arm
+    /// gestures of every live block, and the index of each block it refers
+    /// to.
+    pub fn prepare_for(&mut self, block: &Block) {
+        for scheduled in &self.blocks[self.arms_until..] {
+            for b in &scheduled.behaviours {
+                if let Some(hands) = b.hands {
+                    for &arm in hands.arms() {
+                        self.arms.insert(arm, b.sync[0], b.sync[4], b.sync[6]);
+                    }
                 }
             }
         }
-        self.behaviours.push(behaviours);
-        self.syncs.push(syncs);
-        self.blocks.push(block);
+        self.arms_until = self.blocks.len();
+        let references = block
+            .behaviours
+            .iter()
+            .flat_map(|b| b.timing.iter().map(|t| &t.reference))
+            .chain(
+                block
+                    .constraints
+                    .iter()
+                    .flat_map(|c| c.anchor.iter().chain(&c.syncs)),
+            );
+        for r in references {
+            if let RefTarget::Point {
+                block: Some(other), ..
+            } = &r.target
+            {
+                if let Some(&k) = self.ids.get(other.as_str()) {
+                    if self.indexed[k].is_none() {
+                        self.indexed[k] = Some(Index::new(&self.blocks[k]));
+                    }
+                }
+            }
+        }
     }
 
     pub fn into_blocks(self) -> Vec<ScheduledBlock> {
         self.blocks
     }
 
-    /// A live block's behaviour by the block's and its own id.
+    /// A live block's behaviour by the block's and its own id (the block
+    /// indexed by [`Self::prepare_for`]).
     pub fn behaviour(&self, block: &str, id: &str) -> Option<Found<'_>> {
         let &k = self.ids.get(block)?;
-        let &i = self.behaviours[k].get(id)?;
+        let index = self.indexed[k].as_ref()?;
+        let &i = index.behaviours.get(id)?;
         Some(Found {
             behaviour: &self.blocks[k].behaviours[i],
-            syncs: self.syncs[k].get(&i),
+            syncs: index.syncs.get(&i),
         })
     }
 

@@ -162,6 +162,7 @@ pub fn schedule(doc: &Document, ctx: &SchedulerContext) -> Realization {
                 0.0
             }
         };
+        earlier.prepare_for(block);
         let scheduled =
             block::schedule_block(&doc.file, block, start, &earlier, ctx, &mut warnings);
         earlier.push(scheduled);

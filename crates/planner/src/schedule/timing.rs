@@ -189,14 +189,14 @@ impl BehaviourModel {
 
     /// A speech: every point at the time the speech provider gives, relative
     /// to its start. start = ready = strokeStart = stroke; strokeEnd = relax = end.
-    pub fn speech(duration: f64, syncs: &[(String, f64)]) -> Self {
+    pub fn speech(duration: f64, syncs: impl IntoIterator<Item = (String, f64)>) -> Self {
         let mut m = Self::empty(Stretch::Rigid);
         tie(&mut m, &[Start, Ready, StrokeStart, Stroke]);
         tie(&mut m, &[StrokeEnd, Relax, End]);
         m.fixed.push((S(Start), S(End), duration));
-        for (i, (id, t)) in syncs.iter().enumerate() {
-            m.fixed.push((S(Start), Point::Text(i), *t));
-            m.text_syncs.push(id.clone());
+        for (i, (id, t)) in syncs.into_iter().enumerate() {
+            m.fixed.push((S(Start), Point::Text(i), t));
+            m.text_syncs.push(id);
         }
         m
     }
@@ -359,25 +359,25 @@ impl BehaviourModel {
         let count = 7 + self.text_syncs.len() + self.repeats;
         let mut after = vec![false; count];
         after[SyncName::Start.index()] = true;
-        // Each difference as (from, to, length): to >= from + length.
-        let steps: Vec<(usize, usize, f64)> = self
-            .phases
-            .iter()
-            .map(|p| (p.from, p.to, p.durations.min))
-            .chain(
-                self.fixed
-                    .iter()
-                    .flat_map(|&(a, b, v)| [(a, b, v), (b, a, -v)]),
-            )
-            .map(|(a, b, w)| (self.point_index(a), self.point_index(b), w))
-            .filter(|&(_, _, w)| w >= 0.0)
-            .collect();
+        // Each difference of no negative length, as (from, to).
+        let steps = || {
+            self.phases
+                .iter()
+                .map(|p| (p.from, p.to, p.durations.min))
+                .chain(
+                    self.fixed
+                        .iter()
+                        .flat_map(|&(a, b, v)| [(a, b, v), (b, a, -v)]),
+                )
+                .filter(|&(_, _, w)| w >= 0.0)
+                .map(|(a, b, _)| (self.point_index(a), self.point_index(b)))
+        };
         // Models are chains: a pass or two settles them; each pass that
         // changes something marks at least one more point.
         let mut changed = true;
         while changed {
             changed = false;
-            for &(a, b, _) in &steps {
+            for (a, b) in steps() {
                 if after[a] && !after[b] {
                     after[b] = true;
                     changed = true;
@@ -484,7 +484,7 @@ mod tests {
         assert_eq!(BehaviourModel::head(&spec).after_start(), [true; 9]);
         // A sync point a provider put before the speech's start is not kept
         // after it by the model (it needs its own bound).
-        let m = BehaviourModel::speech(1.5, &[("a".into(), 0.4), ("b".into(), -0.1)]);
+        let m = BehaviourModel::speech(1.5, [("a".into(), 0.4), ("b".into(), -0.1)]);
         assert_eq!(
             m.after_start(),
             [true, true, true, true, true, true, true, true, false]
@@ -493,7 +493,7 @@ mod tests {
 
     #[test]
     fn speech_is_rigid() {
-        let m = BehaviourModel::speech(1.5, &[("s1".into(), 0.4)]);
+        let m = BehaviourModel::speech(1.5, [("s1".into(), 0.4)]);
         assert_eq!(m.min_duration(), 1.5);
         assert!(m.fixed.contains(&(S(Start), Point::Text(0), 0.4)));
         assert_eq!(m.stretch, Stretch::Rigid);

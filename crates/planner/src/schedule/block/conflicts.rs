@@ -5,13 +5,26 @@ use super::Plan;
 use crate::bml::{BehaviourKind, Relation};
 use crate::diagnostics::WarningType;
 use crate::schedule::describe::{describe_cycle, Owner};
-use crate::schedule::difference::System;
+use crate::schedule::difference::{Solver, System};
+use crate::schedule::timing::Stretch;
 
 impl Plan<'_> {
     /// The constraint system of the live behaviours and constraints.
     pub(super) fn build(&self) -> (System, Vec<Owner>) {
-        let mut sys = System::new(self.node_owner.len());
-        let mut owners = vec![Owner::Bound];
+        // Room for the constraints at once rather than by doubling,
+        // copying and faulting in ever larger arrays (counted from the
+        // models' lengths, which lie side by side; a bound for the start,
+        // the few other points that need one may still grow the array).
+        let behaviours = (0..self.block.behaviours.len()).filter(|&i| self.live[i]);
+        let edges: usize = behaviours
+            .map(|i| {
+                let m = &self.models[i];
+                1 + m.phases.len() + 2 * (m.fixed.len() + self.block.behaviours[i].timing.len())
+            })
+            .sum();
+        let mut sys = System::with_capacity(self.node_count(), edges);
+        let mut owners = Vec::with_capacity(2 * self.block.behaviours.len() + 1);
+        owners.push(Owner::Bound);
         for (i, b) in self.block.behaviours.iter().enumerate() {
             if !self.live[i] {
                 continue;
@@ -28,14 +41,25 @@ impl Plan<'_> {
             }
             owners.push(Owner::Structure(i));
             let tag = owners.len() - 1;
+            // The preferred durations, for the optimistic start of the
+            // fixing ([`Plan::prefer`]); a rigid behaviour has none.
+            let rigid = model.stretch == Stretch::Rigid;
             for p in &model.phases {
-                sys.at_least(nodes.node(p.from), nodes.node(p.to), p.durations.min, tag);
+                let d = p.durations;
+                let preferred = if rigid { d.min } else { d.pref };
+                sys.at_least_preferring(
+                    nodes.node(p.from),
+                    nodes.node(p.to),
+                    d.min,
+                    preferred,
+                    tag,
+                );
             }
             for (from, to, value) in &model.fixed {
                 sys.equal(nodes.node(*from), nodes.node(*to), *value, tag);
             }
             for (k, attr) in b.timing.iter().enumerate() {
-                if let Ok((target, offset)) = self.resolve(&attr.reference) {
+                if let Ok((target, offset)) = self.resolve_attribute(i, k) {
                     owners.push(Owner::Attribute(i, k));
                     let own = nodes.std[attr.sync.index()];
                     sys.equal(target, own, offset, owners.len() - 1);
@@ -84,24 +108,35 @@ impl Plan<'_> {
     }
 
     /// Solves, giving up one part of each conflict until the rest is
-    /// consistent: the system and its earliest times. `None` when the block
-    /// cannot be performed at all.
-    pub(super) fn solve(&mut self) -> Option<(System, Vec<f64>)> {
+    /// consistent: the system, ready for the fixing, and a solution of it
+    /// to start from (the earliest times with preferred durations where
+    /// those are consistent, else the earliest times). `None` when the
+    /// block cannot be performed at all.
+    pub(super) fn solve(&mut self) -> Option<(Solver, Vec<f64>)> {
         loop {
             if self.failed {
                 return None;
             }
             let (sys, owners) = self.build();
-            let cycle = match sys.longest_from(0) {
-                Ok(earliest) => return Some((sys, earliest)),
+            let solver = Solver::new(sys);
+            // A system with its preferences met is consistent without them:
+            // the earliest times alone are needed only when it is not.
+            if let Some(times) = self.optimistic_times(&solver, &owners) {
+                return Some((solver, times));
+            }
+            let cycle = match solver.longest_from(0) {
+                Ok(earliest) => return Some((solver, earliest)),
                 // A conflict among the behaviours themselves says more than
                 // one through "nothing before the block start".
-                Err(cycle) if cycle.iter().any(|e| owners[e.tag] == Owner::Bound) => sys
-                    .positive_cycle(|e| owners[e.tag] != Owner::Bound)
-                    .unwrap_or(cycle),
+                Err(cycle) if cycle.iter().any(|e| owners[e.tag as usize] == Owner::Bound) => {
+                    solver
+                        .system()
+                        .positive_cycle(|e| owners[e.tag as usize] != Owner::Bound)
+                        .unwrap_or(cycle)
+                }
                 Err(cycle) => cycle,
             };
-            let parts: Vec<Owner> = cycle.iter().map(|e| owners[e.tag]).collect();
+            let parts: Vec<Owner> = cycle.iter().map(|e| owners[e.tag as usize]).collect();
             let conflict = describe_cycle(self.block, &|n| self.node_name(n), &cycle, &parts);
             // Behaviours whose own timing or structure is in the conflict.
             let mut candidates: Vec<(bool, bool, std::cmp::Reverse<usize>)> = Vec::new();

@@ -5,8 +5,9 @@ use crate::schedule::hands::{choose_arms, coarticulations, ArmRequest, ArmUse};
 
 impl Plan<'_> {
     /// Chooses arms from the provisional times and finds co-articulations;
-    /// rebuilds the arm models accordingly.
-    pub(super) fn choose_limbs(&mut self, d: &[f64]) {
+    /// rebuilds the arm models accordingly. Whether any model changed (if
+    /// not, the provisional times are final).
+    pub(super) fn choose_limbs(&mut self, d: &[f64]) -> bool {
         let arms: Vec<usize> = (0..self.block.behaviours.len())
             .filter(|&i| self.live[i] && self.performed[i] && is_arm(&self.block.behaviours[i]))
             .collect();
@@ -23,16 +24,23 @@ impl Plan<'_> {
         let chosen = choose_arms(&requests, self.ctx.dominant, |arm, t| {
             self.prior.arm_latest_before(arm, t)
         });
+        let mut changed = false;
+        // Models were made for the arms assumed at first, preparing from
+        // rest: only an arm that changed needs a new one.
         for (i, hands) in chosen {
-            self.hands[i] = Some(hands);
+            if self.hands[i] != Some(hands) {
+                self.hands[i] = Some(hands);
+                let model = self.arm_model(i, hands);
+                changed |= model != self.models[i];
+                self.models[i] = model;
+            }
         }
         let uses: Vec<ArmUse> = arms
             .iter()
             .filter_map(|&i| {
                 let hands = self.hands[i]?;
                 let n = &self.nodes[i];
-                let retraction = self
-                    .arm_model(i, hands)
+                let retraction = self.models[i]
                     .phases
                     .last()
                     .map_or(0.0, |p| p.durations.pref);
@@ -47,14 +55,18 @@ impl Plan<'_> {
                 })
             })
             .collect();
-        for (a, b) in coarticulations(&uses) {
+        let pairs = coarticulations(&uses);
+        for &(a, b) in &pairs {
             self.coart_into[a] = Some(b);
             self.coart_from[b] = Some(a);
         }
-        for &i in &arms {
+        for i in pairs.into_iter().flat_map(|(a, b)| [a, b]) {
             if let Some(h) = self.hands[i] {
-                self.models[i] = self.arm_model(i, h);
+                let model = self.arm_model(i, h);
+                changed |= model != self.models[i];
+                self.models[i] = model;
             }
         }
+        changed
     }
 }

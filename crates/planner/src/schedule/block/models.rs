@@ -89,11 +89,10 @@ impl Plan<'_> {
                             .rev()
                             .map(|s| (s.id.as_str(), s.time))
                             .collect();
-                        let syncs: Vec<(String, f64)> = spec
+                        let syncs = spec
                             .sync_ids()
-                            .map(|id| (id.to_string(), times.get(id).copied().unwrap_or(0.0)))
-                            .collect();
-                        let model = BehaviourModel::speech(t.duration, &syncs);
+                            .map(|id| (id.to_string(), times.get(id).copied().unwrap_or(0.0)));
+                        let model = BehaviourModel::speech(t.duration, syncs);
                         self.speech[i] = Some(t);
                         model
                     }

@@ -4,6 +4,7 @@ use super::Plan;
 use crate::bml::{RefTarget, SyncName, SyncRef};
 use crate::diagnostics::WarningType;
 
+#[derive(Clone)]
 pub(super) enum RefProblem {
     UnknownBlock(String),
     UnknownBehaviour(String),
@@ -24,6 +25,15 @@ impl RefProblem {
     }
 }
 
+/// What a reference stands for: the node and offset (or why there is
+/// none), and the behaviour of the block it names, whose being left out
+/// makes it stand for nothing.
+#[derive(Clone)]
+pub(super) struct Target {
+    behaviour: Option<usize>,
+    node: Result<(usize, f64), RefProblem>,
+}
+
 impl Plan<'_> {
     pub(super) fn sync_node(&self, b: usize, sync: &str, iteration: Option<u32>) -> Option<usize> {
         let nodes = &self.nodes[b];
@@ -41,6 +51,44 @@ impl Plan<'_> {
 
     /// The node and offset a reference stands for.
     pub(super) fn resolve(&self, r: &SyncRef) -> Result<(usize, f64), RefProblem> {
+        self.live_target(self.target(r))
+    }
+
+    /// The node and offset sync attribute `k` of behaviour `i` stands for
+    /// (found once, when the plan was made).
+    pub(super) fn resolve_attribute(&self, i: usize, k: usize) -> Result<(usize, f64), RefProblem> {
+        self.live_target(self.attribute_targets[i][k].clone())
+    }
+
+    /// A target, unless the behaviour it lies on was left out.
+    fn live_target(&self, target: Target) -> Result<(usize, f64), RefProblem> {
+        match target.behaviour {
+            Some(b) if !self.live[b] => {
+                Err(RefProblem::Dropped(self.block.behaviours[b].id.clone()))
+            }
+            _ => target.node,
+        }
+    }
+
+    /// What a reference stands for, whether or not its behaviour is left out.
+    pub(super) fn target(&self, r: &SyncRef) -> Target {
+        let behaviour = match &r.target {
+            RefTarget::Point {
+                block, behaviour, ..
+            } if block.as_deref().is_none_or(|b| b == self.block.id) => {
+                self.ids.get(behaviour.as_str()).copied()
+            }
+            _ => None,
+        };
+        Target {
+            behaviour,
+            node: self.node_of(r),
+        }
+    }
+
+    /// The node and offset a reference stands for, whether or not its
+    /// behaviour is left out.
+    fn node_of(&self, r: &SyncRef) -> Result<(usize, f64), RefProblem> {
         let (block, behaviour, sync, iteration, unsplit) = match &r.target {
             RefTarget::BlockStart => return Ok((0, r.offset)),
             RefTarget::Point {
@@ -74,9 +122,6 @@ impl Plan<'_> {
         let Some(&i) = self.ids.get(behaviour.as_str()) else {
             return Err(RefProblem::UnknownBehaviour(behaviour.clone()));
         };
-        if !self.live[i] {
-            return Err(RefProblem::Dropped(behaviour.clone()));
-        }
         if let Some(node) = self.sync_node(i, sync, iteration) {
             return Ok((node, r.offset));
         }
@@ -101,10 +146,10 @@ impl Plan<'_> {
                     continue;
                 }
                 let b = &self.block.behaviours[i];
-                let problem = b
-                    .timing
-                    .iter()
-                    .find_map(|attr| self.resolve(&attr.reference).err().map(|p| (attr, p)));
+                let problem =
+                    b.timing.iter().enumerate().find_map(|(k, attr)| {
+                        self.resolve_attribute(i, k).err().map(|p| (attr, p))
+                    });
                 if let Some((attr, problem)) = problem {
                     let why = format!(
                         "{}=\"{}\": {}",

@@ -40,7 +40,7 @@ fn a_positive_cycle_is_reported_with_its_edges() {
     s.equal(0, 2, 0.0, 11);
     s.at_least(1, 2, 0.5, 12);
     let cycle = s.longest_from(0).unwrap_err();
-    let mut tags: Vec<usize> = cycle.iter().map(|e| e.tag).collect();
+    let mut tags: Vec<u32> = cycle.iter().map(|e| e.tag).collect();
     tags.sort();
     tags.dedup();
     // Either start = 2 or nothing before the block start closes the cycle.
@@ -232,6 +232,71 @@ proptest! {
         let got = fixing.earliest_from(0);
         for v in 0..n {
             prop_assert!((got[v] - times[v]).abs() < 1e-6, "node {v}: {} vs {}", got[v], times[v]);
+        }
+    }
+    #[test]
+    fn preferred_weights_match_the_reference_with_those_weights(
+        (n, edges) in small_system(),
+        raise in prop::collection::vec((0u8..4, any::<bool>()), 24),
+    ) {
+        // Each edge may prefer a longer weight; those tagged 1 are searched
+        // at it, the others at their own.
+        let mut s = System::new(n);
+        let mut weighed = Vec::new();
+        for (k, &(a, b, w)) in edges.iter().enumerate() {
+            let (extra, prefer) = raise[k % raise.len()];
+            let preferred = w + f64::from(extra) * 0.05;
+            s.at_least_preferring(a, b, w, preferred, usize::from(prefer));
+            weighed.push((a, b, if prefer { preferred } else { w }));
+        }
+        let solver = Solver::new(s);
+        match solver.longest_preferring(0, |e| e.tag == 1) {
+            Ok(d) => {
+                prop_assert!(reference_feasible(n, &weighed));
+                let r = reference_longest(n, &weighed, 0);
+                for v in 0..n {
+                    prop_assert!((d[v] - r[v]).abs() < 1e-6, "node {v}: {} vs {}", d[v], r[v]);
+                }
+            }
+            Err(cycle) => {
+                prop_assert!(!reference_feasible(n, &weighed));
+                let total: f64 = cycle
+                    .iter()
+                    .map(|e| if e.tag == 1 { e.preferred } else { e.weight })
+                    .sum();
+                prop_assert!(total > 0.0);
+                prop_assert_eq!(cycle.last().unwrap().to, cycle[0].from);
+            }
+        }
+        // The same adjacency at the plain weights.
+        prop_assert_eq!(solver.longest_from(0).is_ok(), reference_feasible(n, &edges));
+    }
+    #[test]
+    fn the_fixed_values_do_not_depend_on_the_solution_started_from(
+        (n, edges) in small_system(),
+        extra in prop::collection::vec((0usize..9, 0usize..9, 0i32..40), 0..6),
+        raw in prop::collection::vec((0usize..9, 0usize..9, -20i32..80), 1..10),
+    ) {
+        // The scheduler starts the fixing from the earliest times with
+        // preferred durations where it can, else from the earliest times.
+        let s = system_of(n, &edges);
+        let Ok(earliest) = s.longest_from(0) else { return Ok(()) };
+        let mut more = s.clone();
+        for &(a, b, w) in extra.iter().filter(|&&(a, b, _)| a < n && b < n && a != b) {
+            more.at_least(a, b, f64::from(w) * 0.05, 0);
+        }
+        let Ok(later) = more.longest_from(0) else { return Ok(()) };
+        let mut from_earliest = Fixing::new(&s, earliest);
+        let mut from_later = Fixing::new(&s, later);
+        for (i, j, t) in raw.into_iter().filter(|&(i, j, _)| i < n && j < n && i != j) {
+            let target = f64::from(t) * 0.05;
+            let a = from_earliest.fix_nearest(i, j, target);
+            let b = from_later.fix_nearest(i, j, target);
+            prop_assert!((a - b).abs() < 1e-6, "x{j} - x{i}: {a} vs {b}");
+        }
+        let (a, b) = (from_earliest.earliest_from(0), from_later.earliest_from(0));
+        for v in 0..n {
+            prop_assert!((a[v] - b[v]).abs() < 1e-6, "node {v}: {} vs {}", a[v], b[v]);
         }
     }
 }
