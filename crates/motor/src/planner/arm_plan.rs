@@ -413,9 +413,20 @@ pub(super) fn plan_arm(
         return (end, timing);
     }
     // The retraction starts at relax, or when the last location ends if a
-    // (late) movement still runs then.
+    // (late) movement still runs then. It ends when the plan says, where
+    // that leaves at least the shortest retraction: the planner timed it and
+    // predicts the arm at rest then, so the Fitts-type time of the way back
+    // (a comfortable pace, not the fastest) gives way to it. A plan without
+    // a retraction of its own (end at relax) gets the way back's time.
     let relax = g.sync.relax.max(previous_end);
-    let retraction_end = retraction_end.max(relax + s.min_retraction.max(way_back));
+    let planned = g.sync.end - relax;
+    let retraction_end = if planned >= s.min_retraction - 1e-9 {
+        g.sync.end
+    } else if g.sync.end > g.sync.relax + 1e-9 {
+        relax + s.min_retraction
+    } else {
+        retraction_end.max(relax + s.min_retraction.max(way_back))
+    };
     // Release the orientation, bring the hand and the arm back to rest.
     if !keys.is_empty() {
         queue.add_orientation(
