@@ -2,6 +2,7 @@
 //! `<predictionFeedback>` of the feedback document says, as values.
 
 use gestus_planner::bml::SyncName;
+use gestus_planner::feedback::predicted_sync;
 use gestus_planner::schedule::Realization as Schedule;
 
 /// One behaviour's seven sync times, seconds from the utterance's start.
@@ -38,7 +39,7 @@ pub fn predicted_behaviours(schedule: &Schedule) -> Vec<PredictedBehaviour> {
                 .map(move |b| PredictedBehaviour {
                     id: format!("{}:{}", block.id, b.id),
                     element: b.element.clone(),
-                    sync: SyncName::ALL.map(|s| b.time(s)),
+                    sync: predicted_sync(block, b),
                 })
         })
         .collect()

@@ -83,6 +83,24 @@ fn describing_attributes(
     attrs
 }
 
+/// The seven times a behaviour of `block` is predicted at: its scheduled
+/// ones, except that a gesture flowing into the next one on its arms
+/// without a retraction (co-articulation) keeps those arms, held where its
+/// stroke left them, until the next one's preparation starts: that is when
+/// it ends.
+pub fn predicted_sync(block: &ScheduledBlock, b: &ScheduledBehaviour) -> [f64; 7] {
+    let mut sync = b.sync;
+    let next = b
+        .coarticulates_into
+        .as_deref()
+        .and_then(|id| block.behaviours.iter().find(|n| n.id == id && n.performed));
+    if let Some(n) = next {
+        let end = SyncName::End.index();
+        sync[end] = sync[end].max(n.time(SyncName::Start));
+    }
+    sync
+}
+
 /// One `<predictionFeedback>` for a block: the block's `<bml>` with its
 /// global start and end, and every behaviour that will run with its seven
 /// sync points; speech `<sync>` points and further strokes as `<sync>` children.
@@ -118,8 +136,9 @@ pub fn prediction_element(doc: &Document, block: &ScheduledBlock) -> String {
         for (name, value) in describing_attributes(kind, b) {
             let _ = write!(out, " {name}=\"{}\"", escape(&value));
         }
+        let sync = predicted_sync(block, b);
         for s in SyncName::ALL {
-            let _ = write!(out, " {}=\"{}\"", s.as_str(), format_time(b.time(s)));
+            let _ = write!(out, " {}=\"{}\"", s.as_str(), format_time(sync[s.index()]));
         }
         let mut children: Vec<(f64, String)> = b
             .text_syncs
@@ -385,5 +404,32 @@ mod tests {
         assert_eq!(repeat.attribute("id"), Some("stroke:2"));
         let global_end: f64 = items[0].attribute("globalEnd").unwrap().parse().unwrap();
         assert!((global_end - block.end).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_gesture_flowing_into_the_next_ends_when_the_next_one_starts() {
+        // The second beat follows before the arm could be back at rest.
+        let xml = r#"<bml xmlns="http://www.bml-initiative.org/bml/bml-1.0" id="b">
+  <gesture id="g1" lexeme="BEAT" stroke="1"/>
+  <gesture id="g2" lexeme="BEAT" stroke="2.5"/>
+</bml>"#;
+        let doc = read_bml("in.xml", xml).unwrap();
+        let body = Body::default();
+        let timers = DefaultTimers::new(&body);
+        let r = schedule(&doc, &timers.context());
+        let block = &r.blocks[0];
+        let (g1, g2) = (block.behaviour("g1").unwrap(), block.behaviour("g2").unwrap());
+        assert_eq!(g1.coarticulates_into.as_deref(), Some("g2"));
+        // Scheduled without a retraction; predicted to hold the arm until
+        // g2 starts preparing from where g1's stroke left it.
+        assert!(g1.time(SyncName::End) < g2.time(SyncName::Start) - 0.1);
+        let p1 = predicted_sync(block, g1);
+        assert_eq!(p1[SyncName::End.index()], g2.time(SyncName::Start));
+        assert_eq!(p1[..6], g1.sync[..6]);
+        assert_eq!(predicted_sync(block, g2), g2.sync);
+        let text = write_feedback(&doc, &r, &[]);
+        let want = format!("end=\"{}\"", format_time(g2.time(SyncName::Start)));
+        let line = text.lines().find(|l| l.contains("\"b:g1\"")).unwrap();
+        assert!(line.contains(&want), "{line}");
     }
 }

@@ -242,9 +242,14 @@ fn a_closely_following_gesture_takes_over_the_retraction() {
     assert_eq!(g2.coarticulates_into.as_deref(), Some("g1"));
     assert_eq!(g1.coarticulated_from.as_deref(), Some("g2"));
     assert!(close(g2.time(Start), 3.0) && close(g2.time(End), 4.0));
-    // No retraction between them, and g1 prepares from where g2's stroke ended.
+    // No retraction between them, and g1 prepares from where g2's stroke
+    // ended: the wrist stays, the hand takes its form in the shortest
+    // preparation.
     assert!(close(g2.time(Relax), g2.time(End)));
-    assert!(close(g1.time(Ready), g1.time(Start)));
+    assert!(close(
+        g1.time(Ready) - g1.time(Start),
+        crate::schedule::timing::HAND_FORMING
+    ));
 }
 
 #[test]

@@ -17,6 +17,13 @@ pub fn fitts_time(amplitude: f64) -> f64 {
     0.24 * (1.0 + 100.0 * amplitude.max(0.0)).ln()
 }
 
+/// Shortest preparation of an arm gesture, seconds: the hand takes its
+/// shape and orientation in it, which the motor stage does in its
+/// stereotyped transition of 0.4 s (the reference engine's, MURML.md), also
+/// when the wrist hardly moves (a gesture that flows into the next at the
+/// same place).
+pub const HAND_FORMING: f64 = 0.4;
+
 /// A point of a behaviour's chain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Point {

@@ -9,7 +9,7 @@ use super::{speech_request, Plan};
 use crate::bml::{Behaviour, BehaviourKind};
 use crate::diagnostics::WarningType;
 use crate::schedule::hands::{HandOptions, Hands};
-use crate::schedule::timing::{fitts_time, BehaviourModel, Durations};
+use crate::schedule::timing::{fitts_time, BehaviourModel, Durations, HAND_FORMING};
 
 impl Plan<'_> {
     /// The model before arms are chosen: arms as their mode says (else the
@@ -130,7 +130,7 @@ impl Plan<'_> {
     }
 
     /// Preparation from where the arm is (rest, or the end of the gesture it
-    /// follows), the template's stroke, and a retraction to rest unless the
+    /// follows), no shorter than the hand's forming, the template's stroke, and a retraction to rest unless the
     /// gesture flows into the next one.
     pub(super) fn arm_model(&self, i: usize, hands: Hands) -> BehaviourModel {
         let b = &self.block.behaviours[i];
@@ -150,7 +150,7 @@ impl Plan<'_> {
             prep_amplitude = prep_amplitude.max((timing.stroke_start[k] - here).norm());
             back_amplitude = back_amplitude.max((timing.stroke_end[k] - self.ctx.rest[k]).norm());
         }
-        let prep = fitts_time(prep_amplitude);
+        let prep = fitts_time(prep_amplitude).max(HAND_FORMING);
         // A retraction may be cut short: the hand is released at `end` and
         // the rest of the way back is appended after it (§4.2).
         let retraction = if self.coart_into[i].is_some() {
