@@ -10,6 +10,7 @@ use gestus_trajectory::{compose, ComposeOptions, Stroke};
 use nalgebra::Vector3;
 
 use crate::error::MotorError;
+use crate::head::{gaze_moves, head_movement_moves};
 use crate::planner::{plan_programs, MotorPlanSettings};
 use crate::queue::{ArmCommand, ArmProgram};
 
@@ -124,6 +125,73 @@ pub fn path_shortfalls(
     }
     out.sort_by(|a, b| a.start.total_cmp(&b.start));
     Ok(out)
+}
+
+/// When the motor stage moves the body for one behaviour of a plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BehaviourSpan {
+    /// The gesture, head movement or gaze (its plan id).
+    pub behaviour: String,
+    /// The first motion for it (s).
+    pub start: f64,
+    /// The end of the last motion for it (s).
+    pub end: f64,
+}
+
+fn widen(spans: &mut Vec<BehaviourSpan>, behaviour: &str, start: f64, end: f64) {
+    match spans.iter_mut().find(|s| s.behaviour == behaviour) {
+        Some(s) => {
+            s.start = s.start.min(start);
+            s.end = s.end.max(end);
+        }
+        None => spans.push(BehaviourSpan {
+            behaviour: behaviour.to_string(),
+            start,
+            end,
+        }),
+    }
+}
+
+/// Every behaviour of `plan` with the span the motor stage moves the body
+/// for it, from the programs the clip is rendered with: a gesture's arm
+/// programs (its preparation, strokes and retraction) and hand orientation
+/// transitions, a head movement's or gaze's head moves.
+pub fn behaviour_spans(
+    plan: &MovementPlan,
+    body: &Body,
+    settings: &MotorPlanSettings,
+) -> Result<Vec<BehaviourSpan>, MotorError> {
+    let (queue, _) = plan_programs(plan, body, settings)?;
+    let mut spans = Vec::new();
+    for side in [BodySide::Left, BodySide::Right] {
+        let model = queue.arm(side);
+        let rest_pose = queue.rest();
+        let rest = model.wrist_position(&model.base(body, rest_pose), &model.read(rest_pose));
+        let mut programs: Vec<&ArmProgram> = queue.arm_programs(side).iter().collect();
+        programs.sort_by(|a, b| a.start.total_cmp(&b.start));
+        let mut at = rest;
+        for p in programs {
+            widen(&mut spans, &p.behaviour, p.start, p.expected_end(Some(at)));
+            if let Some(end) = program_end_position(rest, p) {
+                at = end;
+            }
+        }
+        for k in queue.orientation_keys(side) {
+            widen(&mut spans, &k.behaviour, k.start, k.reach);
+        }
+    }
+    let mut ignored = Vec::new();
+    for h in &plan.head_movements {
+        for m in head_movement_moves(body, h, &mut ignored)? {
+            widen(&mut spans, &h.id, m.t0, m.t1);
+        }
+    }
+    for g in &plan.gazes {
+        for m in gaze_moves(body, queue.rest(), g, &mut ignored)? {
+            widen(&mut spans, &g.id, m.t0, m.t1);
+        }
+    }
+    Ok(spans)
 }
 
 #[cfg(test)]

@@ -32,7 +32,9 @@ pub mod track;
 pub mod wrist;
 
 pub use arm::{Arm7, Arm9, ArmBase, ArmModel, ArmQ, ArmState};
-pub use durations::{path_shortfalls, shortest_strokes, PathShortfall};
+pub use durations::{
+    behaviour_spans, path_shortfalls, shortest_strokes, BehaviourSpan, PathShortfall,
+};
 pub use error::{MotorError, MotorWarning, WarningKind};
 pub use ik::{
     ArmGoal, ArmIk, Comfort, ForceLaw, IkReport, IkSettings, OrientationGoal, OrientationYield,

@@ -4,9 +4,9 @@
 //! the clip is rendered with. So the planner never depends on the motor stage.
 
 use gestus_body::Body;
-use gestus_motor::{path_shortfalls, MotorPlanSettings};
+use gestus_motor::{behaviour_spans, path_shortfalls, MotorPlanSettings};
 use gestus_plan::MovementPlan;
-use gestus_planner::planning::{MotorDurations, Retimed, Shortfall};
+use gestus_planner::planning::{MotorDurations, MotorSpan, Retimed, Shortfall};
 use gestus_planner::{Warning, WarningType};
 
 /// The motor stage's durations on one body.
@@ -27,6 +27,20 @@ impl MotorDurations for MotorModel<'_> {
                         start: s.start,
                         planned_end: s.planned_end,
                         shortest_end: s.shortest_end,
+                    })
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+
+    fn spans(&self, plan: &MovementPlan) -> Vec<MotorSpan> {
+        behaviour_spans(plan, self.body, &self.settings)
+            .map(|all| {
+                all.into_iter()
+                    .map(|s| MotorSpan {
+                        behaviour: s.behaviour,
+                        start: s.start,
+                        end: s.end,
                     })
                     .collect()
             })

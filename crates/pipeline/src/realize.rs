@@ -10,7 +10,7 @@ use gestus_plan::MovementPlan;
 use gestus_planner::bml::{read_bml, Document};
 use gestus_planner::feedback::{plan_prediction, warning_element, write_feedback};
 use gestus_planner::limits::Limits;
-use gestus_planner::planning::{retime_plan, PlannedUtterance, Planner, Scene};
+use gestus_planner::planning::{cover_motor_spans, retime_plan, PlannedUtterance, Planner, Scene};
 use gestus_planner::schedule::{Realization as Schedule, SpeechAudioError};
 use gestus_planner::{BmlError, SourcePos, Warning};
 use gestus_speech::{Audio, SpeechProvider};
@@ -402,6 +402,9 @@ impl<'a> Pipeline<'a> {
             let id = format!("{MURML_BLOCK}:{}", r.behaviour);
             warnings.push(retimed_warning(&r, name, id));
         }
+        // Each behaviour predicted from when the body starts moving for it
+        // to when it stops (a long preparation, a gaze's return).
+        cover_motor_spans(&mut instance.plan, &model);
         // A MURML utterance has no speech.
         let no_speech = Schedule {
             blocks: Vec::new(),

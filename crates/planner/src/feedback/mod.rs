@@ -418,7 +418,10 @@ mod tests {
         let timers = DefaultTimers::new(&body);
         let r = schedule(&doc, &timers.context());
         let block = &r.blocks[0];
-        let (g1, g2) = (block.behaviour("g1").unwrap(), block.behaviour("g2").unwrap());
+        let (g1, g2) = (
+            block.behaviour("g1").unwrap(),
+            block.behaviour("g2").unwrap(),
+        );
         assert_eq!(g1.coarticulates_into.as_deref(), Some("g2"));
         // Scheduled without a retraction; predicted to hold the arm until
         // g2 starts preparing from where g1's stroke left it.

@@ -25,8 +25,8 @@ use crate::diagnostics::{Warning, WarningType};
 use crate::schedule::gesture_timing::{behaviour_mode, rest_wrists};
 use crate::schedule::{schedule, Arm, Hands, Realization, SchedulerContext};
 pub use conditions::Conditions;
-pub use motor_durations::{MotorDurations, Shortfall};
-pub use retime::{retime_plan, Retimed};
+pub use motor_durations::{MotorDurations, MotorSpan, Shortfall};
+pub use retime::{cover_motor_spans, retime_plan, Retimed};
 pub use scene::{Scene, SceneError};
 pub use templates::TemplateTimer;
 

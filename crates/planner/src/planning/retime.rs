@@ -7,7 +7,7 @@
 
 use gestus_plan::{MovementPlan, PlannedGesture, SyncPoints};
 
-use super::motor_durations::{MotorDurations, Shortfall};
+use super::motor_durations::{MotorDurations, MotorSpan, Shortfall};
 
 /// Rounds of asking and re-timing: each round settles the earliest path of
 /// every gesture that is too fast (a later path of the same gesture starts
@@ -132,6 +132,43 @@ pub fn retime_plan(plan: &mut MovementPlan, model: &dyn MotorDurations) -> Vec<R
     changed
 }
 
+/// Widens `s` to cover `span`: an earlier start, a later end.
+fn cover(s: &mut SyncPoints, span: &MotorSpan) {
+    s.start = s.start.min(span.start);
+    s.end = s.end.max(span.end);
+}
+
+/// Gives every gesture, head movement and gaze of `plan` the start and end
+/// the motor stage moves the body between (`model`'s spans), where they lie
+/// outside the plan's: the prediction then says when the body moves for it.
+/// The motor stage plans the same motion from the widened times (its
+/// preparation starts no later than the plan's start, a return phase as
+/// long as the plan gives it), so asking again changes nothing.
+pub fn cover_motor_spans(plan: &mut MovementPlan, model: &dyn MotorDurations) {
+    for span in model.spans(plan) {
+        let sync = plan
+            .gestures
+            .iter_mut()
+            .find(|g| g.id == span.behaviour)
+            .map(|g| &mut g.sync)
+            .or_else(|| {
+                plan.head_movements
+                    .iter_mut()
+                    .find(|h| h.id == span.behaviour)
+                    .map(|h| &mut h.sync)
+            })
+            .or_else(|| {
+                plan.gazes
+                    .iter_mut()
+                    .find(|g| g.id == span.behaviour)
+                    .map(|g| &mut g.sync)
+            });
+        if let Some(s) = sync {
+            cover(s, &span);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -152,6 +189,10 @@ mod tests {
                     shortest_end: g.sync.stroke_start + 1.0,
                 })
                 .collect()
+        }
+
+        fn spans(&self, _plan: &MovementPlan) -> Vec<MotorSpan> {
+            Vec::new()
         }
     }
 
@@ -190,5 +231,53 @@ mod tests {
         assert!((w.start - 0.5).abs() < 1e-12 && (w.end - 1.5).abs() < 1e-12);
         // Asked again, the model is content.
         assert!(OneSecond.shortfalls(&plan).is_empty());
+    }
+
+    /// A model whose motor stage prepares "g" from 0.2 s and moves a gaze
+    /// "z" until 2.3 s.
+    struct Spans;
+
+    impl MotorDurations for Spans {
+        fn shortfalls(&self, _plan: &MovementPlan) -> Vec<Shortfall> {
+            Vec::new()
+        }
+
+        fn spans(&self, _plan: &MovementPlan) -> Vec<MotorSpan> {
+            let span = |behaviour: &str, start, end| MotorSpan {
+                behaviour: behaviour.to_string(),
+                start,
+                end,
+            };
+            vec![span("g", 0.2, 1.5), span("z", 0.5, 2.3)]
+        }
+    }
+
+    #[test]
+    fn the_prediction_covers_what_the_motor_stage_moves() {
+        let sync = |start, end| SyncPoints {
+            start,
+            ready: start + 0.1,
+            stroke_start: start + 0.1,
+            stroke: start + 0.2,
+            stroke_end: start + 0.3,
+            relax: end - 0.1,
+            end,
+        };
+        let mut plan = MovementPlan {
+            gestures: vec![PlannedGesture::new("g", Limbs::Right, sync(0.3, 1.6))],
+            gazes: vec![gestus_plan::PlannedGaze {
+                id: "z".into(),
+                target: nalgebra::Vector3::zeros(),
+                influence: gestus_plan::GazeInfluence::Head,
+                sync: sync(0.5, 2.0),
+            }],
+            ..MovementPlan::default()
+        };
+        cover_motor_spans(&mut plan, &Spans);
+        let g = &plan.gestures[0].sync;
+        // Earlier where the motor starts earlier; the end it had is later.
+        assert_eq!((g.start, g.ready, g.end), (0.2, 0.4, 1.6));
+        let z = &plan.gazes[0].sync;
+        assert_eq!((z.start, z.relax, z.end), (0.5, 1.9, 2.3));
     }
 }
