@@ -86,6 +86,35 @@ fn a_clip_that_breaks_its_prediction_is_reported_by_behaviour_and_sync_point() {
 }
 
 #[test]
+fn every_example_keeps_its_prediction() {
+    let dir = scratch_dir("feedback-truth-examples");
+    let examples = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&examples)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "xml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 5, "{files:?}");
+    for f in &files {
+        let (clip, fb, _) = realize(f, &dir);
+        let out = gestus()
+            .arg("analyze")
+            .arg(&clip)
+            .arg("--feedback")
+            .arg(&fb)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            f.display(),
+            String::from_utf8_lossy(&out.stdout)
+        );
+    }
+}
+
+#[test]
 fn no_murml_utterance_runs_late_and_re_timed_ones_keep_their_prediction() {
     let corpus = std::env::var_os("GESTUS_CORPUS")
         .map(PathBuf::from)
