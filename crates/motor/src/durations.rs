@@ -12,7 +12,32 @@ use nalgebra::Vector3;
 use crate::error::MotorError;
 use crate::head::{gaze_moves, head_movement_moves};
 use crate::planner::{plan_programs, MotorPlanSettings};
-use crate::queue::{ArmCommand, ArmProgram};
+use crate::queue::{AnimationQueue, ArmCommand, ArmProgram};
+
+/// The arm programs of one side in the order they start, each with the
+/// wrist position it starts from (rest, or where the previous one left it).
+fn programs_in_order<'q>(
+    queue: &'q AnimationQueue,
+    body: &Body,
+    side: BodySide,
+) -> Vec<(&'q ArmProgram, Vector3<f64>)> {
+    let model = queue.arm(side);
+    let rest_pose = queue.rest();
+    let rest = model.wrist_position(&model.base(body, rest_pose), &model.read(rest_pose));
+    let mut programs: Vec<&ArmProgram> = queue.arm_programs(side).iter().collect();
+    programs.sort_by(|a, b| a.start.total_cmp(&b.start));
+    let mut at = rest;
+    programs
+        .into_iter()
+        .map(|p| {
+            let from = at;
+            if let Some(end) = program_end_position(rest, p) {
+                at = end;
+            }
+            (p, from)
+        })
+        .collect()
+}
 
 /// A wrist path that needs more time than the plan gives it.
 #[derive(Debug, Clone, PartialEq)]
@@ -97,13 +122,7 @@ pub fn path_shortfalls(
     let options = &queue.settings.compose;
     let mut out = Vec::new();
     for side in [BodySide::Left, BodySide::Right] {
-        let model = queue.arm(side);
-        let rest_pose = queue.rest();
-        let rest = model.wrist_position(&model.base(body, rest_pose), &model.read(rest_pose));
-        let mut programs: Vec<&ArmProgram> = queue.arm_programs(side).iter().collect();
-        programs.sort_by(|a, b| a.start.total_cmp(&b.start));
-        let mut at = rest;
-        for p in programs {
+        for (p, at) in programs_in_order(&queue, body, side) {
             if let ArmCommand::Path { strokes } = &p.command {
                 let planned_end = p.expected_end(Some(at));
                 if let Some(durations) = shortest_strokes(at, strokes, options) {
@@ -117,9 +136,6 @@ pub fn path_shortfalls(
                         });
                     }
                 }
-            }
-            if let Some(end) = program_end_position(rest, p) {
-                at = end;
             }
         }
     }
@@ -164,17 +180,8 @@ pub fn behaviour_spans(
     let (queue, _) = plan_programs(plan, body, settings)?;
     let mut spans = Vec::new();
     for side in [BodySide::Left, BodySide::Right] {
-        let model = queue.arm(side);
-        let rest_pose = queue.rest();
-        let rest = model.wrist_position(&model.base(body, rest_pose), &model.read(rest_pose));
-        let mut programs: Vec<&ArmProgram> = queue.arm_programs(side).iter().collect();
-        programs.sort_by(|a, b| a.start.total_cmp(&b.start));
-        let mut at = rest;
-        for p in programs {
+        for (p, at) in programs_in_order(&queue, body, side) {
             widen(&mut spans, &p.behaviour, p.start, p.expected_end(Some(at)));
-            if let Some(end) = program_end_position(rest, p) {
-                at = end;
-            }
         }
         for k in queue.orientation_keys(side) {
             widen(&mut spans, &k.behaviour, k.start, k.reach);
