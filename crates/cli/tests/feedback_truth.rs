@@ -3,11 +3,11 @@
 
 mod common;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use common::{gestus, scratch_dir};
 
-fn realize(input: &std::path::Path, dir: &std::path::Path) -> (PathBuf, PathBuf, String) {
+fn realize(input: &Path, dir: &Path) -> (PathBuf, PathBuf, String) {
     let name = input.file_name().unwrap().to_string_lossy().to_string();
     let clip = dir.join(format!("{name}.json"));
     let fb = dir.join(format!("{name}.fb.xml"));
@@ -98,20 +98,26 @@ fn every_example_keeps_its_prediction() {
     assert!(files.len() >= 5, "{files:?}");
     for f in &files {
         let (clip, fb, _) = realize(f, &dir);
-        let out = gestus()
-            .arg("analyze")
-            .arg(&clip)
-            .arg("--feedback")
-            .arg(&fb)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}: {}",
-            f.display(),
-            String::from_utf8_lossy(&out.stdout)
-        );
+        assert_keeps_prediction(f, &clip, &fb);
     }
+}
+
+/// `gestus analyze CLIP --feedback FB` passes: the body keeps the prediction
+/// made for `input`.
+fn assert_keeps_prediction(input: &Path, clip: &Path, feedback: &Path) {
+    let out = gestus()
+        .arg("analyze")
+        .arg(clip)
+        .arg("--feedback")
+        .arg(feedback)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}: {}",
+        input.display(),
+        String::from_utf8_lossy(&out.stdout)
+    );
 }
 
 #[test]
@@ -138,19 +144,7 @@ fn no_murml_utterance_runs_late_and_re_timed_ones_keep_their_prediction() {
             continue;
         }
         retimed += 1;
-        let out = gestus()
-            .arg("analyze")
-            .arg(&clip)
-            .arg("--feedback")
-            .arg(&fb)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}: {}",
-            f.display(),
-            String::from_utf8_lossy(&out.stdout)
-        );
+        assert_keeps_prediction(f, &clip, &fb);
     }
     // Two utterances ask for strokes faster than the body (05, 02). One
     // still runs late where both arms keep one timing and a path is a
