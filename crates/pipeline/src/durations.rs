@@ -61,3 +61,17 @@ pub fn retimed_warning(r: &Retimed, file: &str, id: String) -> Warning {
         ),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    /// The scheduler's shortest preparation is the motor stage's hand
+    /// transition: the two crates cannot see each other, so a change to one
+    /// alone would predict preparations the hand does not keep.
+    #[test]
+    fn a_preparation_lasts_at_least_the_motor_stages_hand_transition() {
+        assert_eq!(
+            gestus_planner::schedule::timing::HAND_FORMING,
+            gestus_motor::hand::HAND_TRANSITION
+        );
+    }
+}
