@@ -19,16 +19,6 @@ pub const PRODUCTION_ANGLE_TOLERANCE: f64 = 1e-5;
 /// stroke has run for its onset).
 pub const PRODUCTION_COMFORT_DT: f64 = 1.0 / 60.0;
 
-/// The postures gestus's global solve restarts from (`SEEDS` in
-/// gestus-motor's `ik/global.rs`, degrees, 7-DOF chain order), copied so that
-/// `k` restarts from exactly the same ones.
-pub const RESTART_POSTURES_DEG: [[f64; 7]; 8] = [
-    [90.0, 10.0, 0.0, 90.0, 0.0, 0.0, 0.0],
-    [150.0, 20.0, 0.0, 30.0, 0.0, 0.0, 0.0],
-    [20.0, 90.0, 0.0, 60.0, 0.0, 0.0, 0.0],
-    [60.0, 60.0, -60.0, 100.0, 0.0, 0.0, 0.0],
-    [60.0, 30.0, 60.0, 100.0, 0.0, 0.0, 0.0],
-    [120.0, 120.0, 0.0, 90.0, 0.0, 0.0, 0.0],
-    [0.0, 10.0, 0.0, 130.0, 0.0, 0.0, 0.0],
-    [-30.0, 20.0, 0.0, 60.0, 0.0, 0.0, 0.0],
-];
+/// The postures gestus's global solve restarts from (degrees, 7-DOF chain
+/// order), so that `k` restarts from exactly the same ones.
+pub use gestus_motor::ik::RESTART_POSTURES_DEG;

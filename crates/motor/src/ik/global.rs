@@ -11,7 +11,7 @@ use crate::arm::{ArmBase, ArmQ};
 /// across the chest, up and out, a bent elbow at the side, behind. They
 /// cover the workspace so that one of them lies in the basin of the goal's
 /// posture when the limits trap the descent from the first start.
-const SEEDS: [[f64; 7]; 8] = [
+pub const RESTART_POSTURES_DEG: [[f64; 7]; 8] = [
     [90.0, 10.0, 0.0, 90.0, 0.0, 0.0, 0.0],
     [150.0, 20.0, 0.0, 30.0, 0.0, 0.0, 0.0],
     [20.0, 90.0, 0.0, 60.0, 0.0, 0.0, 0.0],
@@ -48,11 +48,12 @@ impl<const N: usize> ArmIk<N> {
         // Candidates: the start and the restart postures, nearest to the
         // goal (in the task's weighted error) first.
         let offset = N - 7;
-        let mut candidates: Vec<(f64, ArmQ<N>)> = Vec::with_capacity(SEEDS.len() + 1);
-        for i in 0..=SEEDS.len() {
+        let mut candidates: Vec<(f64, ArmQ<N>)> =
+            Vec::with_capacity(RESTART_POSTURES_DEG.len() + 1);
+        for i in 0..=RESTART_POSTURES_DEG.len() {
             let mut c = *q;
             if i > 0 {
-                for (k, deg) in SEEDS[i - 1].iter().enumerate() {
+                for (k, deg) in RESTART_POSTURES_DEG[i - 1].iter().enumerate() {
                     c[offset + k] = deg.to_radians();
                 }
             }

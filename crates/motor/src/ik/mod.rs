@@ -43,6 +43,7 @@ mod task;
 mod yielding;
 
 pub use comfort::Comfort;
+pub use global::RESTART_POSTURES_DEG;
 pub use goal::{hand_orientation, ArmGoal, OrientationGoal};
 pub use null_space::SETTLED_DRIFT;
 pub use yielding::OrientationYield;
